@@ -276,6 +276,11 @@ struct Renderer::Impl {
 
     float px[16], py[16], pz[16], nx[16], ny[16], nz[16], albedo[16], emit[16], E[16];
     bool hit[16];
+    // Hits go into one SoA batch, shaded across lanes by scenes::shade_surfaces.
+    scenes::SurfaceBatch sb;
+    int lane_of[16];
+    uint32_t prim_of[16];
+    int nb = 0;
     Vec3f lo = Vec3f::Constant(kInf), hi = Vec3f::Constant(-kInf);
     for (int l = 0; l < 16; ++l) {
       hit[l] = false;
@@ -309,46 +314,55 @@ struct Renderer::Impl {
       nx[l] = n.x();
       ny[l] = n.y();
       nz[l] = n.z();
-      scenes::SurfaceQuery q;
-      q.px = px[l];
-      q.py = py[l];
-      q.pz = pz[l];
-      q.nx = n.x();
-      q.ny = n.y();
-      q.nz = n.z();
-      q.object = desc.triangle_object[prim];
+      const int k = nb++;
+      lane_of[k] = l;
+      prim_of[k] = prim;
+      sb.px[k] = px[l];
+      sb.py[k] = py[l];
+      sb.pz[k] = pz[l];
+      sb.nx[k] = n.x();
+      sb.ny[k] = n.y();
+      sb.nz[k] = n.z();
+      const uint32_t object = desc.triangle_object[prim];
+      sb.object[k] = object;
       // Footprint: pixel width at distance t, stretched by obliquity (geometric mean of the
       // two axes of the footprint ellipse).
-      q.footprint = t * footprint_scale / std::sqrt(std::max(cos_i, 0.05f));
-      const scenes::PackedObject& obj = shading.objects[q.object];
-      const auto& tri = desc.triangles[prim];
-      if (obj.has_uv) {
+      sb.footprint[k] = t * footprint_scale / std::sqrt(std::max(cos_i, 0.05f));
+      sb.u[k] = sb.v[k] = 0.0f;
+      if (shading.objects[object].has_uv) {
+        const auto& tri = desc.triangles[prim];
         const float bu = rh.hit.u[l], bv = rh.hit.v[l];
         const auto& a = desc.uvs[tri[0]];
         const auto& b = desc.uvs[tri[1]];
         const auto& c = desc.uvs[tri[2]];
-        q.u = (1 - bu - bv) * a.x() + bu * b.x() + bv * c.x();
-        q.v = (1 - bu - bv) * a.y() + bu * b.y() + bv * c.y();
+        sb.u[k] = (1 - bu - bv) * a.x() + bu * b.x() + bv * c.x();
+        sb.v[k] = (1 - bu - bv) * a.y() + bu * b.y() + bv * c.y();
       }
-      const scenes::SurfaceSample ss = scenes::shade_surface(shading, q);
-      albedo[l] = nir ? ss.nir : ss.vis;
-      emit[l] = nir ? ss.emit_nir : ss.emit_vis;
-      if (ss.image >= 0 && texsys) {
+      lo = lo.cwiseMin(Vec3f(px[l], py[l], pz[l]));
+      hi = hi.cwiseMax(Vec3f(px[l], py[l], pz[l]));
+    }
+    sb.n = nb;
+    if (nb > 0) scenes::shade_surfaces(shading, &sb);
+    for (int k = 0; k < nb; ++k) {
+      const int l = lane_of[k];
+      albedo[l] = nir ? sb.nir[k] : sb.vis[k];
+      emit[l] = nir ? sb.emit_nir[k] : sb.emit_vis[k];
+      if (sb.image[k] >= 0 && texsys) {
+        const scenes::PackedObject& obj = shading.objects[sb.object[k]];
+        const auto& tri = desc.triangles[prim_of[k]];
         OIIO::TextureOpt opt;
-        float w = ss.img_w;
+        float w = sb.img_w[k];
         if (obj.has_uv) {
           // Mesh uv: scale the footprint by the uv density of this triangle.
           const float len = (desc.vertices[tri[1]] - desc.vertices[tri[0]]).norm();
           const float duv = (desc.uvs[tri[1]] - desc.uvs[tri[0]]).norm();
-          w = len > 0 ? q.footprint * duv / len : 0.0f;
+          w = len > 0 ? sb.footprint[k] * duv / len : 0.0f;
         }
         float rgb[3] = {1, 1, 1};
-        texsys->texture(tex_handles[ss.image], texsys->get_perthread_info(), opt, ss.img_s, 1.0f - ss.img_t, w, 0,
-                        0, w, 3, rgb);
+        texsys->texture(tex_handles[sb.image[k]], texsys->get_perthread_info(), opt, sb.img_s[k],
+                        1.0f - sb.img_t[k], w, 0, 0, w, 3, rgb);
         albedo[l] *= (rgb[0] + rgb[1] + rgb[2]) * (1.0f / 3.0f);
       }
-      lo = lo.cwiseMin(Vec3f(px[l], py[l], pz[l]));
-      hi = hi.cwiseMax(Vec3f(px[l], py[l], pz[l]));
     }
 
     const float bias = static_cast<float>(settings.render.shadow_bias_m);

@@ -1,5 +1,5 @@
 # mcvo::scenes: scene description, procedural city, materials and procedural textures (core only).
-add_library(mcvo_scenes scene.cpp texture.cpp city.cpp scene_config.cpp)
+add_library(mcvo_scenes scene.cpp texture.cpp texture_batch.cpp city.cpp scene_config.cpp)
 add_library(mcvo::scenes ALIAS mcvo_scenes)
 target_include_directories(mcvo_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 # OBJ meshes are parsed by Debian's tinyobjloader (libtinyobjloader-dev).

@@ -133,6 +133,23 @@ struct SurfaceQuery {
 
 SurfaceSample shade_surface(const ShadingScene& scene, const SurfaceQuery& q);
 
+// Up to 16 hits in structure-of-arrays form: the inputs of a SurfaceQuery per lane, and the
+// fields of a SurfaceSample per lane as outputs.
+struct SurfaceBatch {
+  static constexpr int kMax = 16;
+  int n = 0;  // lanes in use
+  float px[kMax], py[kMax], pz[kMax], nx[kMax], ny[kMax], nz[kMax];
+  float u[kMax], v[kMax], footprint[kMax];
+  uint32_t object[kMax];
+  float vis[kMax], nir[kMax], emit_vis[kMax], emit_nir[kMax];
+  int image[kMax];
+  float img_s[kMax], img_t[kMax], img_w[kMax];
+};
+// shade_surface() for every lane of the batch, with bit-identical results: lanes are grouped
+// by object (and facade or not) and each group is evaluated across lanes with SIMD vectors
+// (texture_batch.cpp); image-textured lanes fall back to shade_surface().
+void shade_surfaces(const ShadingScene& scene, SurfaceBatch* batch);
+
 // Modulation factor (mean ~1) of a material's pattern at surface coordinates (s, t) in metres.
 float pattern_factor(const PackedMaterial& m, float s, float t, float w, uint32_t seed);
 

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+
+#include "scenes/city.hpp"
 
 namespace mcvo::scenes {
 namespace {
@@ -85,6 +88,101 @@ TEST(Texture, AsphaltShowsTheCentreLineOnStreetsOnly) {
   q.px = 0.0f;
   q.py = 0.0f;
   EXPECT_LT(shade_surface(sc, q).vis, 0.2f);
+}
+
+uint32_t bits(float x) {
+  uint32_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+
+// The SIMD batch shading is the scalar shading, bit for bit: random points on the city's
+// triangles (facades, roofs, cars, trees, ...) and on its streets (markings), footprints from
+// 0 to 5 m, batches of 1..16 lanes mixing objects, and batches of one object.
+TEST(Texture, BatchMatchesScalarShading) {
+  SceneDesc scene;
+  add_standard_materials(&scene);
+  Bounds region;
+  region.extend(Vec3(0, 0, 0));
+  region.extend(Vec3(160, 160, 0));
+  CityOptions co;
+  co.margin_blocks = 1;
+  generate_city(co, region, &scene);
+  const ShadingScene sc = pack_scene(scene);
+  ASSERT_GT(scene.grid_block_m, 0.0);
+  const int asphalt = scene.find_material("asphalt");
+  uint32_t ground = 0;
+  for (uint32_t i = 0; i < scene.objects.size(); ++i)
+    if (scene.objects[i].material == asphalt) ground = i;
+  uint32_t ctr = 0;
+  auto uni = [&] { return hash_unit(99, ctr++); };
+  auto random_query = [&](int kind, uint32_t tri_hint) {
+    SurfaceQuery q;
+    const float wr = uni();
+    q.footprint = wr < 0.05f ? 0.0f : std::exp(std::log(1e-4f) + wr * (std::log(5.0f) - std::log(1e-4f)));
+    if (kind == 0) {
+      // On the street grid: asphalt with markings, crossings, stop lines.
+      q.px = -40.0f + 240.0f * uni();
+      q.py = 80.0f * std::floor(3.0f * uni()) + 14.0f * (uni() - 0.5f);
+      if (uni() < 0.5f) std::swap(q.px, q.py);
+      q.pz = 0.0f;
+      q.nx = q.ny = 0.0f;
+      q.nz = 1.0f;
+      q.object = ground;
+      return q;
+    }
+    const uint32_t tri = tri_hint % scene.triangles.size();
+    const auto& T = scene.triangles[tri];
+    const Vec3f& a = scene.vertices[T[0]];
+    const Vec3f& b = scene.vertices[T[1]];
+    const Vec3f& c = scene.vertices[T[2]];
+    float u = uni(), v = uni();
+    if (u + v > 1) u = 1 - u, v = 1 - v;
+    const Vec3f p = a + u * (b - a) + v * (c - a);
+    Vec3f n = (b - a).cross(c - a);
+    n.normalize();
+    if (uni() < 0.5f) n = -n;
+    q.px = p.x();
+    q.py = p.y();
+    q.pz = p.z();
+    q.nx = n.x();
+    q.ny = n.y();
+    q.nz = n.z();
+    q.object = scene.triangle_object[tri];
+    return q;
+  };
+  int checked = 0;
+  for (int trial = 0; trial < 6000; ++trial) {
+    SurfaceBatch batch;
+    batch.n = 1 + static_cast<int>(16 * uni()) % 16;
+    const int mode = trial % 3;  // 0: streets, 1: one triangle per batch, 2: any triangles
+    const uint32_t tri0 = hash_u32(trial);
+    SurfaceQuery qs[SurfaceBatch::kMax];
+    for (int l = 0; l < batch.n; ++l) {
+      qs[l] = random_query(mode == 0 ? 0 : 1, mode == 1 ? tri0 : hash_u32(trial * 131 + l));
+      batch.px[l] = qs[l].px;
+      batch.py[l] = qs[l].py;
+      batch.pz[l] = qs[l].pz;
+      batch.nx[l] = qs[l].nx;
+      batch.ny[l] = qs[l].ny;
+      batch.nz[l] = qs[l].nz;
+      batch.u[l] = qs[l].u;
+      batch.v[l] = qs[l].v;
+      batch.footprint[l] = qs[l].footprint;
+      batch.object[l] = qs[l].object;
+    }
+    shade_surfaces(sc, &batch);
+    for (int l = 0; l < batch.n; ++l) {
+      const SurfaceSample r = shade_surface(sc, qs[l]);
+      ASSERT_EQ(bits(batch.vis[l]), bits(r.vis)) << trial << " lane " << l << " object " << qs[l].object;
+      ASSERT_EQ(bits(batch.nir[l]), bits(r.nir)) << trial << " lane " << l;
+      ASSERT_EQ(bits(batch.emit_vis[l]), bits(r.emit_vis)) << trial << " lane " << l;
+      ASSERT_EQ(bits(batch.emit_nir[l]), bits(r.emit_nir)) << trial << " lane " << l;
+      ASSERT_EQ(batch.image[l], r.image);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 40000);
 }
 
 }  // namespace
