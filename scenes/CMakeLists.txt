@@ -1,5 +1,5 @@
 # mcvo::scenes: scene description, procedural city, materials and procedural textures (core only).
-add_library(mcvo_scenes scene.cpp texture.cpp texture_batch.cpp city.cpp scene_config.cpp)
+add_library(mcvo_scenes scene.cpp texture.cpp texture_batch.cpp texture_batch_avx2.cpp city.cpp scene_config.cpp)
 add_library(mcvo::scenes ALIAS mcvo_scenes)
 target_include_directories(mcvo_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 # OBJ meshes are parsed by Debian's tinyobjloader (libtinyobjloader-dev).
@@ -7,6 +7,9 @@ find_package(tinyobjloader REQUIRED)
 target_link_libraries(mcvo_scenes PUBLIC mcvo::core PRIVATE mcvo_warnings tinyobjloader::tinyobjloader)
 # No errno or FP-exception semantics needed: lets sqrt/floor inline (same values, no fast-math).
 target_compile_options(mcvo_scenes PRIVATE -O3 -fno-math-errno -fno-trapping-math)
+# The AVX2 build of the batched shading (dispatched at run time); no FMA contraction, so it gives
+# the same bits as the scalar and SSE2 code.
+set_source_files_properties(texture_batch_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma;-ffp-contract=off")
 
 mcvo_add_test(mcvo_scenes_tests PREFIX scenes.
   SOURCES scene_test.cpp texture_test.cpp city_test.cpp

@@ -147,8 +147,12 @@ struct SurfaceBatch {
 };
 // shade_surface() for every lane of the batch, with bit-identical results: lanes are grouped
 // by object (and facade or not) and each group is evaluated across lanes with SIMD vectors
-// (texture_batch.cpp); image-textured lanes fall back to shade_surface().
+// (texture_batch_impl.hpp; AVX2 when the CPU has it); image-textured lanes fall back to
+// shade_surface().
 void shade_surfaces(const ShadingScene& scene, SurfaceBatch* batch);
+// For tests: the AVX2 build (8 lanes) when avx2 and the CPU has it, else the SSE2 build (4 lanes).
+void shade_surfaces_variant(const ShadingScene& scene, SurfaceBatch* batch, bool avx2);
+bool shade_surfaces_avx2_available();
 
 // Modulation factor (mean ~1) of a material's pattern at surface coordinates (s, t) in metres.
 float pattern_factor(const PackedMaterial& m, float s, float t, float w, uint32_t seed);
