@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "vo/synthetic.hpp"
 
@@ -136,14 +137,19 @@ std::vector<FrameStatus> drive_with_mapper(bool threaded, int frames) {
   return vo.statuses();
 }
 
-// Inline mapping (the default) repeats: two runs in separate processes are bit-identical
-// (checked by hand); two runs in one process differ in the last bits (~1e-16) once the window
-// optimizer has run, growing to ~1e-10 m by frame 9 -- not yet explained, so this only checks
-// agreement to a micrometre. With
-// the window optimizer in the loop the drive is still tracked to centimetres frame to frame.
+// Inline mapping (the default) repeats bit for bit, also within one process, where the second
+// run finds the heap in another state: Ceres orders parameter blocks by address, so the window's
+// blocks must not depend on where the allocator put them (they differed in the last bits, then by
+// centimetres through the keyframe decisions, before they shared one allocation). With the
+// window optimizer in the loop the drive is still tracked to centimetres frame to frame.
 TEST(VoSystem, InlineMapperRunsRepeatAndTrack) {
   const int n = 10;
-  const auto a = drive_with_mapper(false, n), b = drive_with_mapper(false, n);
+  const auto a = drive_with_mapper(false, n);
+  // Another heap layout for run b: holes of small sizes, reused last-freed first by malloc.
+  std::vector<std::unique_ptr<std::vector<double>>> clutter;
+  for (int i = 0; i < 2000; ++i) clutter.push_back(std::make_unique<std::vector<double>>(1 + i % 24));
+  for (size_t i = 0; i < clutter.size(); i += 2) clutter[i].reset();
+  const auto b = drive_with_mapper(false, n);
   ASSERT_EQ(a.size(), b.size());
   const Rig rig = small_rig("stereo");
   SyntheticStream truth(rig, make_box_scene(6), n, 10.0, 8.0);
@@ -151,8 +157,8 @@ TEST(VoSystem, InlineMapperRunsRepeatAndTrack) {
   for (size_t k = 0; k < a.size(); ++k) {
     ASSERT_TRUE(a[k].has_pose) << "frame " << k << ": " << a[k].failure;
     ASSERT_TRUE(b[k].has_pose);
-    EXPECT_LT((a[k].T_world_body.translation() - b[k].T_world_body.translation()).norm(), 1e-6) << "frame " << k;
-    EXPECT_LT((a[k].T_world_body.quat().coeffs() - b[k].T_world_body.quat().coeffs()).norm(), 1e-6) << "frame " << k;
+    EXPECT_EQ(a[k].T_world_body.translation(), b[k].T_world_body.translation()) << "frame " << k;
+    EXPECT_EQ(a[k].T_world_body.quat().coeffs(), b[k].T_world_body.quat().coeffs()) << "frame " << k;
     if (k > 0)
       et.push_back(rel_err_t(truth.pose(k - 1), truth.pose(k), a[k - 1].T_world_body, a[k].T_world_body));
   }

@@ -207,30 +207,44 @@ bool StereoCost::Evaluate(double const* const* p, double* residuals, double** ja
 namespace {
 
 // Parameter storage of one window, in the layout Ceres wants.
-struct WindowState {
-  std::map<int64_t, int> index;                 // keyframe id -> index
-  std::vector<std::array<double, 7>> poses;
-  std::vector<std::vector<std::array<double, 2>>> affine;  // [keyframe][camera]
+// The parameter blocks of one window. Ceres keeps elimination groups as sets ordered by address,
+// so the order of the reduced camera system (and with it the rounding of its factorisation)
+// follows the blocks' addresses: all pose and affine blocks live in one allocation, in keyframe
+// order, so that this order is the same in every run whatever the heap looked like (separate
+// allocations made repeated runs differ in the last bits, and the difference grew through the
+// keyframe decisions).
+class WindowState {
+ public:
+  std::map<int64_t, int> index;  // keyframe id -> index
   std::vector<double> rho;
 
-  WindowState(const std::vector<WindowKeyframe>& kfs, const std::vector<WindowPoint>& pts, int C) {
-    for (size_t k = 0; k < kfs.size(); ++k) {
-      if (!index.emplace(kfs[k].id, static_cast<int>(k)).second)
+  WindowState(const std::vector<WindowKeyframe>& kfs, const std::vector<WindowPoint>& pts, int C)
+      : K_(static_cast<int>(kfs.size())), C_(C), blocks_(static_cast<size_t>(K_) * (7 + 2 * C), 0.0) {
+    for (int k = 0; k < K_; ++k) {
+      if (!index.emplace(kfs[k].id, k).second)
         throw std::invalid_argument("window: duplicate keyframe id " + std::to_string(kfs[k].id));
       if (static_cast<int>(kfs[k].images.size()) != C)
         throw std::invalid_argument("window: keyframe " + std::to_string(kfs[k].id) +
                                     " needs one image per rig camera");
-      std::array<double, 7> p;
-      pose_to_params(kfs[k].T_world_body, p.data());
-      poses.push_back(p);
-      std::vector<std::array<double, 2>> ab(C, {0.0, 0.0});
-      for (int c = 0; c < C && c < static_cast<int>(kfs[k].affine.size()); ++c)
-        ab[c] = {kfs[k].affine[c].a, kfs[k].affine[c].b};
-      affine.push_back(ab);
+      pose_to_params(kfs[k].T_world_body, pose(k));
+      for (int c = 0; c < C && c < static_cast<int>(kfs[k].affine.size()); ++c) {
+        affine(k, c)[0] = kfs[k].affine[c].a;
+        affine(k, c)[1] = kfs[k].affine[c].b;
+      }
     }
     rho.reserve(pts.size());
     for (const WindowPoint& p : pts) rho.push_back(p.rho);
   }
+  int num_keyframes() const { return K_; }
+  double* pose(int k) { return blocks_.data() + 7 * static_cast<size_t>(k); }
+  double* affine(int k, int c) { return blocks_.data() + affine_offset(k, c); }
+  const double* pose(int k) const { return blocks_.data() + 7 * static_cast<size_t>(k); }
+  const double* affine(int k, int c) const { return blocks_.data() + affine_offset(k, c); }
+
+ private:
+  size_t affine_offset(int k, int c) const { return 7 * static_cast<size_t>(K_) + 2 * (static_cast<size_t>(k) * C_ + c); }
+  int K_, C_;
+  std::vector<double> blocks_;  // [pose 0..K-1 (7 each) | affine (k, c) (2 each)]
 };
 
 double exposure_ratio(const WindowKeyframe& host, int hc, const WindowKeyframe& target, int tc,
@@ -261,7 +275,7 @@ std::vector<PointResidual> build_point_residuals(const Rig& rig, const WindowOpt
   if (!host_cam.in_image(uv, o.image_margin)) return out;
   if (!base.init(kfs[h].images[i], host_cam, uv, o.gradient_c)) return out;
   if (!(rho > 0) || !std::isfinite(rho)) return out;
-  const SE3 T_wh = pose_from_params(st.poses[h].data());
+  const SE3 T_wh = pose_from_params(st.pose(h));
   for (size_t t = 0; t < kfs.size(); ++t) {
     for (int j = 0; j < rig.size(); ++j) {
       if (static_cast<int>(t) == h && j == i) continue;
@@ -280,14 +294,14 @@ std::vector<PointResidual> build_point_residuals(const Rig& rig, const WindowOpt
         cost = std::make_unique<TemporalCost>(term, rig.cameras[i].T_body_cam, rig.cameras[j].T_body_cam);
       }
       // Keep only targets the point projects into now.
-      const SE3 T_wt = pose_from_params(st.poses[t].data());
+      const SE3 T_wt = pose_from_params(st.pose(t));
       const SE3 T_ct_ch = rig.cameras[j].T_body_cam.inverse() * T_wt.inverse() * T_wh *
                           rig.cameras[i].T_body_cam;
       const Vec3 X = T_ct_ch.rotation() * base.bearing + T_ct_ch.translation() * rho;
       Vec2 q;
       if (!term.target_camera->project_to_image(X, &q, o.image_margin)) continue;
       double r[kPatternSize];
-      if (!term.evaluate(X, st.affine[h][i].data(), st.affine[t][j].data(), r, nullptr, nullptr, nullptr))
+      if (!term.evaluate(X, st.affine(h, i), st.affine(t, j), r, nullptr, nullptr, nullptr))
         continue;
       PointResidual pr;
       pr.target_kf = static_cast<int>(t);
@@ -305,7 +319,7 @@ std::vector<PointResidual> build_point_residuals(const Rig& rig, const WindowOpt
 // starved by older ones.
 std::vector<int> select_points(const WindowOptions& o, const WindowState& st,
                                const std::vector<WindowPoint>& pts, int C) {
-  const int K = static_cast<int>(st.poses.size());
+  const int K = st.num_keyframes();
   std::vector<std::vector<std::vector<int>>> cand(C, std::vector<std::vector<int>>(K));
   for (size_t p = 0; p < pts.size(); ++p) {
     const WindowPoint& wp = pts[p];
@@ -379,7 +393,7 @@ WindowSummary WindowOptimizer::optimize(std::vector<WindowKeyframe>& kfs, std::v
   ceres::Problem problem(popt);
   SE3Manifold manifold;
   ceres::HuberLoss huber(options_.huber * std::sqrt(double(kPatternSize)));
-  for (auto& p : st.poses) problem.AddParameterBlock(p.data(), 7, &manifold);
+  for (int k = 0; k < st.num_keyframes(); ++k) problem.AddParameterBlock(st.pose(k), 7, &manifold);
 
   std::vector<std::unique_ptr<ceres::CostFunction>> owned;
   struct Block { int point; ceres::ResidualBlockId id; const ceres::CostFunction* cost; };
@@ -393,13 +407,13 @@ WindowSummary WindowOptimizer::optimize(std::vector<WindowKeyframe>& kfs, std::v
     for (PointResidual& r : res) {
       ceres::ResidualBlockId id;
       if (r.stereo) {
-        id = problem.AddResidualBlock(r.cost.get(), &huber, st.affine[h][i].data(),
-                                      st.affine[r.target_kf][r.target_cam].data(), &st.rho[p]);
+        id = problem.AddResidualBlock(r.cost.get(), &huber, st.affine(h, i),
+                                      st.affine(r.target_kf, r.target_cam), &st.rho[p]);
         ++sum.stereo_blocks;
       } else {
-        id = problem.AddResidualBlock(r.cost.get(), &huber, st.poses[h].data(),
-                                      st.poses[r.target_kf].data(), st.affine[h][i].data(),
-                                      st.affine[r.target_kf][r.target_cam].data(), &st.rho[p]);
+        id = problem.AddResidualBlock(r.cost.get(), &huber, st.pose(h),
+                                      st.pose(r.target_kf), st.affine(h, i),
+                                      st.affine(r.target_kf, r.target_cam), &st.rho[p]);
         ++sum.temporal_blocks;
       }
       affine_used[h][i] = affine_used[r.target_kf][r.target_cam] = 1;
@@ -415,8 +429,8 @@ WindowSummary WindowOptimizer::optimize(std::vector<WindowKeyframe>& kfs, std::v
   for (size_t k = 0; k < kfs.size(); ++k)
     for (int c = 0; c < C; ++c) {
       if (!affine_used[k][c]) continue;
-      problem.AddResidualBlock(&affine_prior, nullptr, st.affine[k][c].data());
-      if (!options_.optimize_affine) problem.SetParameterBlockConstant(st.affine[k][c].data());
+      problem.AddResidualBlock(&affine_prior, nullptr, st.affine(k, c));
+      if (!options_.optimize_affine) problem.SetParameterBlockConstant(st.affine(k, c));
     }
   std::unique_ptr<PriorCost> prior_cost;
   if (!prior_.empty()) {
@@ -426,15 +440,15 @@ WindowSummary WindowOptimizer::optimize(std::vector<WindowKeyframe>& kfs, std::v
       if (it == st.index.end())
         throw std::logic_error("window: the prior refers to keyframe " + std::to_string(b.keyframe_id) +
                                " which left the window without marginalize()");
-      double* x = b.kind == PriorBlock::Kind::kPose ? st.poses[it->second].data()
-                                                   : st.affine[it->second][b.camera].data();
+      double* x = b.kind == PriorBlock::Kind::kPose ? st.pose(it->second)
+                                                   : st.affine(it->second, b.camera);
       if (b.kind == PriorBlock::Kind::kAffine && !problem.HasParameterBlock(x)) problem.AddParameterBlock(x, 2);
       params.push_back(x);
     }
     prior_cost = std::make_unique<PriorCost>(prior_);
     problem.AddResidualBlock(prior_cost.get(), nullptr, params);
   } else {
-    problem.SetParameterBlockConstant(st.poses[0].data());
+    problem.SetParameterBlockConstant(st.pose(0));
   }
 
   if (blocks.empty()) {
@@ -448,10 +462,11 @@ WindowSummary WindowOptimizer::optimize(std::vector<WindowKeyframe>& kfs, std::v
   auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
   for (size_t p = 0; p < st.rho.size(); ++p)
     if (pts[p].active) ordering->AddElementToGroup(&st.rho[p], 0);
-  for (auto& p : st.poses) ordering->AddElementToGroup(p.data(), 1);
-  for (auto& kf : st.affine)
-    for (auto& ab : kf)
-      if (problem.HasParameterBlock(ab.data())) ordering->AddElementToGroup(ab.data(), 1);
+  for (int k = 0; k < st.num_keyframes(); ++k) {
+    ordering->AddElementToGroup(st.pose(k), 1);
+    for (int c = 0; c < C; ++c)
+      if (problem.HasParameterBlock(st.affine(k, c))) ordering->AddElementToGroup(st.affine(k, c), 1);
+  }
   so.linear_solver_ordering = ordering;
   so.max_num_iterations = options_.max_iterations;
   so.num_threads = options_.num_threads;
@@ -467,9 +482,9 @@ WindowSummary WindowOptimizer::optimize(std::vector<WindowKeyframe>& kfs, std::v
 
   if (sum.ok) {
     for (size_t k = 0; k < kfs.size(); ++k) {
-      kfs[k].T_world_body = pose_from_params(st.poses[k].data());
+      kfs[k].T_world_body = pose_from_params(st.pose(k));
       kfs[k].affine.resize(C);
-      for (int c = 0; c < C; ++c) kfs[k].affine[c] = {st.affine[k][c][0], st.affine[k][c][1]};
+      for (int c = 0; c < C; ++c) kfs[k].affine[c] = {st.affine(k, c)[0], st.affine(k, c)[1]};
     }
     for (size_t p = 0; p < pts.size(); ++p)
       if (pts[p].active) pts[p].rho = st.rho[p];
@@ -530,7 +545,7 @@ MarginalizationSummary WindowOptimizer::marginalize(int64_t keyframe_id, std::ve
 
   // Points hosted by the leaving keyframe: accumulate each point's system and eliminate its rho.
   const double delta = options_.huber * std::sqrt(double(kPatternSize));
-  const SE3 T_wh = pose_from_params(st.poses[L].data());
+  const SE3 T_wh = pose_from_params(st.pose(L));
   std::vector<int> offs;
   std::vector<Eigen::MatrixXd> Js;
   for (int p : select_points(options_, st, pts, C)) {
@@ -548,7 +563,7 @@ MarginalizationSummary WindowOptimizer::marginalize(int64_t keyframe_id, std::ve
       if (r.stereo) {
         const auto* sc = static_cast<const StereoCost*>(r.cost.get());
         Mat82 Jh, Jt;
-        const double* params[3] = {st.affine[L][i].data(), st.affine[L][r.target_cam].data(), &st.rho[p]};
+        const double* params[3] = {st.affine(L, i), st.affine(L, r.target_cam), &st.rho[p]};
         double* jac[3] = {Jh.data(), Jt.data(), J_rho.data()};
         if (!sc->Evaluate(params, rv.data(), jac)) continue;
         offs = {ab_off(L, i), ab_off(L, r.target_cam)};
@@ -556,9 +571,9 @@ MarginalizationSummary WindowOptimizer::marginalize(int64_t keyframe_id, std::ve
       } else {
         const auto* tc = static_cast<const TemporalCost*>(r.cost.get());
         TemporalLinearization lin;
-        if (!linearize_temporal(tc->term(), T_wh, pose_from_params(st.poses[r.target_kf].data()),
+        if (!linearize_temporal(tc->term(), T_wh, pose_from_params(st.pose(r.target_kf)),
                                 rig_.cameras[i].T_body_cam, rig_.cameras[r.target_cam].T_body_cam.inverse(),
-                                st.affine[L][i].data(), st.affine[r.target_kf][r.target_cam].data(),
+                                st.affine(L, i), st.affine(r.target_kf, r.target_cam),
                                 st.rho[p], true, &lin))
           continue;
         rv = lin.r;
@@ -604,7 +619,7 @@ MarginalizationSummary WindowOptimizer::marginalize(int64_t keyframe_id, std::ve
     if (h == L) continue;
     Vec3 f;
     if (!rig_.cameras[wp.host_camera].camera.unproject(wp.uv, &f)) continue;
-    const SE3 T_w_ch = pose_from_params(st.poses[h].data()) * rig_.cameras[wp.host_camera].T_body_cam;
+    const SE3 T_w_ch = pose_from_params(st.pose(h)) * rig_.cameras[wp.host_camera].T_body_cam;
     for (int j = 0; j < C; ++j) {
       const SE3 T_cl_ch = rig_.cameras[j].T_body_cam.inverse() * T_wh.inverse() * T_w_ch;
       if (rig_.cameras[j].camera.project_to_image(T_cl_ch.rotation() * f + T_cl_ch.translation() * st.rho[p],
@@ -619,8 +634,8 @@ MarginalizationSummary WindowOptimizer::marginalize(int64_t keyframe_id, std::ve
     const int o = ab_off(L, c);
     H(o, o) += ia * ia;
     H(o + 1, o + 1) += ib * ib;
-    b(o) += ia * ia * st.affine[L][c][0];
-    b(o + 1) += ib * ib * st.affine[L][c][1];
+    b(o) += ia * ia * st.affine(L, c)[0];
+    b(o + 1) += ib * ib * st.affine(L, c)[1];
   }
   // The previous prior (fixed Jacobians, residual at the current estimate).
   if (!prior_.empty()) {
@@ -629,8 +644,8 @@ MarginalizationSummary WindowOptimizer::marginalize(int64_t keyframe_id, std::ve
     for (const PriorBlock& pb : prior_.blocks) {
       const auto k = st.index.find(pb.keyframe_id);
       if (k == st.index.end()) throw std::logic_error("marginalize: prior keyframe missing");
-      x.push_back(pb.kind == PriorBlock::Kind::kPose ? st.poses[k->second].data()
-                                                     : st.affine[k->second][pb.camera].data());
+      x.push_back(pb.kind == PriorBlock::Kind::kPose ? st.pose(k->second)
+                                                     : st.affine(k->second, pb.camera));
       boffs.push_back(pb.kind == PriorBlock::Kind::kPose ? pose_off(k->second) : ab_off(k->second, pb.camera));
     }
     const Eigen::VectorXd r = prior_.J * prior_.delta(x) + prior_.r0;
@@ -679,8 +694,8 @@ MarginalizationSummary WindowOptimizer::marginalize(int64_t keyframe_id, std::ve
         for (size_t m = 0; m < schur.kept.size(); ++m)
           if (schur.kept[m] == off + q) rows.push_back(static_cast<int>(m));
     };
-    add_block(PriorBlock::Kind::kPose, -1, pose_off(k), 6, st.poses[k].data());
-    for (int c = 0; c < C; ++c) add_block(PriorBlock::Kind::kAffine, c, ab_off(k, c), 2, st.affine[k][c].data());
+    add_block(PriorBlock::Kind::kPose, -1, pose_off(k), 6, st.pose(k));
+    for (int c = 0; c < C; ++c) add_block(PriorBlock::Kind::kAffine, c, ab_off(k, c), 2, st.affine(k, c));
   }
   const int n = static_cast<int>(rows.size());
   Eigen::MatrixXd S(n, n);
