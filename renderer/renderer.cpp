@@ -274,73 +274,81 @@ struct Renderer::Impl {
     rtcIntersect16(L.valid, scene, &ctx, &rh);
     if (stats) stats->primary += nvalid;
 
-    float px[16], py[16], pz[16], nx[16], ny[16], nz[16], albedo[16], emit[16], E[16];
-    bool hit[16];
+    // Hit geometry for all 16 lanes at once (branch-free, so the compiler vectorises it); lanes
+    // without a hit compute garbage that no later step reads. Same operations as the per-lane
+    // code it replaces: Eigen's norm() sums x^2 + (y^2 + z^2).
+    alignas(64) float px[16], py[16], pz[16], nx[16], ny[16], nz[16], fp[16], albedo[16], emit[16], E[16];
+    alignas(64) int hitm[16];
+    for (int l = 0; l < 16; ++l) {
+      hitm[l] = (L.valid[l] != 0) & (rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID) ? -1 : 0;
+      const float t = rh.ray.tfar[l];
+      px[l] = L.ox[l] + t * L.dx[l];
+      py[l] = L.oy[l] + t * L.dy[l];
+      pz[l] = L.oz[l] + t * L.dz[l];
+      // Embree's geometric normal (no vertex fetch), turned to face the viewer, so its winding
+      // convention does not matter.
+      float gx = rh.hit.Ng_x[l], gy = rh.hit.Ng_y[l], gz = rh.hit.Ng_z[l];
+      const float inv = 1.0f / std::sqrt(gx * gx + (gy * gy + gz * gz));
+      gx *= inv;
+      gy *= inv;
+      gz *= inv;
+      const float c = -(gx * L.dx[l] + gy * L.dy[l] + gz * L.dz[l]);
+      const bool flip = c < 0;
+      nx[l] = flip ? -gx : gx;
+      ny[l] = flip ? -gy : gy;
+      nz[l] = flip ? -gz : gz;
+      const float cos_i = flip ? -c : c;
+      // Footprint: pixel width at distance t, stretched by obliquity (geometric mean of the
+      // two axes of the footprint ellipse).
+      fp[l] = t * footprint_scale / std::sqrt(cos_i < 0.05f ? 0.05f : cos_i);
+      E[l] = 0.0f;
+    }
     // Hits go into one SoA batch, shaded across lanes by scenes::shade_surfaces.
+    bool hit[16];
     scenes::SurfaceBatch sb;
     int lane_of[16];
     uint32_t prim_of[16];
     int nb = 0;
-    Vec3f lo = Vec3f::Constant(kInf), hi = Vec3f::Constant(-kInf);
     for (int l = 0; l < 16; ++l) {
-      hit[l] = false;
-      E[l] = 0.0f;
-      if (!L.valid[l]) {
-        radiance[l] = 0.0f;
+      hit[l] = hitm[l] != 0;
+      if (!hit[l]) {
+        radiance[l] = L.valid[l] ? sky_radiance(L.dz[l]) : 0.0f;
         t_hit[l] = kInf;
         continue;
       }
-      if (rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) {
-        radiance[l] = sky_radiance(L.dz[l]);
-        t_hit[l] = kInf;
-        continue;
-      }
-      const float t = rh.ray.tfar[l];
-      t_hit[l] = t;
-      hit[l] = true;
-      px[l] = L.ox[l] + t * L.dx[l];
-      py[l] = L.oy[l] + t * L.dy[l];
-      pz[l] = L.oz[l] + t * L.dz[l];
+      t_hit[l] = rh.ray.tfar[l];
       const uint32_t prim = rh.hit.primID[l];
-      // Embree's geometric normal (no vertex fetch); it is turned to face the viewer below, so
-      // its winding convention does not matter.
-      Vec3f n(rh.hit.Ng_x[l], rh.hit.Ng_y[l], rh.hit.Ng_z[l]);
-      n *= 1.0f / n.norm();
-      float cos_i = -(n.x() * L.dx[l] + n.y() * L.dy[l] + n.z() * L.dz[l]);
-      if (cos_i < 0) {
-        n = -n;
-        cos_i = -cos_i;
-      }
-      nx[l] = n.x();
-      ny[l] = n.y();
-      nz[l] = n.z();
       const int k = nb++;
       lane_of[k] = l;
       prim_of[k] = prim;
       sb.px[k] = px[l];
       sb.py[k] = py[l];
       sb.pz[k] = pz[l];
-      sb.nx[k] = n.x();
-      sb.ny[k] = n.y();
-      sb.nz[k] = n.z();
-      const uint32_t object = desc.triangle_object[prim];
-      sb.object[k] = object;
-      // Footprint: pixel width at distance t, stretched by obliquity (geometric mean of the
-      // two axes of the footprint ellipse).
-      sb.footprint[k] = t * footprint_scale / std::sqrt(std::max(cos_i, 0.05f));
+      sb.nx[k] = nx[l];
+      sb.ny[k] = ny[l];
+      sb.nz[k] = nz[l];
+      sb.footprint[k] = fp[l];
+      sb.object[k] = desc.triangle_object[prim];
       sb.u[k] = sb.v[k] = 0.0f;
-      if (shading.objects[object].has_uv) {
-        const auto& tri = desc.triangles[prim];
-        const float bu = rh.hit.u[l], bv = rh.hit.v[l];
-        const auto& a = desc.uvs[tri[0]];
-        const auto& b = desc.uvs[tri[1]];
-        const auto& c = desc.uvs[tri[2]];
-        sb.u[k] = (1 - bu - bv) * a.x() + bu * b.x() + bv * c.x();
-        sb.v[k] = (1 - bu - bv) * a.y() + bu * b.y() + bv * c.y();
-      }
-      lo = lo.cwiseMin(Vec3f(px[l], py[l], pz[l]));
-      hi = hi.cwiseMax(Vec3f(px[l], py[l], pz[l]));
     }
+    for (int k = 0; k < nb; ++k) {
+      if (!shading.objects[sb.object[k]].has_uv) continue;
+      const int l = lane_of[k];
+      const auto& tri = desc.triangles[prim_of[k]];
+      const float bu = rh.hit.u[l], bv = rh.hit.v[l];
+      const auto& a = desc.uvs[tri[0]];
+      const auto& b = desc.uvs[tri[1]];
+      const auto& c = desc.uvs[tri[2]];
+      sb.u[k] = (1 - bu - bv) * a.x() + bu * b.x() + bv * c.x();
+      sb.v[k] = (1 - bu - bv) * a.y() + bu * b.y() + bv * c.y();
+    }
+    Vec3f lo = Vec3f::Constant(kInf), hi = Vec3f::Constant(-kInf);
+    if (!lamps.empty())
+      for (int l = 0; l < 16; ++l)
+        if (hit[l]) {
+          lo = lo.cwiseMin(Vec3f(px[l], py[l], pz[l]));
+          hi = hi.cwiseMax(Vec3f(px[l], py[l], pz[l]));
+        }
     sb.n = nb;
     if (nb > 0) scenes::shade_surfaces(shading, &sb);
     for (int k = 0; k < nb; ++k) {
@@ -368,7 +376,7 @@ struct Renderer::Impl {
     const float bias = static_cast<float>(settings.render.shadow_bias_m);
     RTCRay16 sh;
     alignas(64) int svalid[16];
-    float contrib[16];
+    alignas(64) float contrib[16];
     auto occlusion_pass = [&](bool shadows) {
       int n = 0;
       for (int l = 0; l < 16; ++l) n += svalid[l] != 0;
@@ -390,23 +398,23 @@ struct Renderer::Impl {
 
     if (lighting == Lighting::kDay) {
       const bool shadows = settings.lights.sun.shadows;
+      const float sx = sun_dir.x(), sy = sun_dir.y(), sz = sun_dir.z();
+      const bool sun_on = e_sun > 0.0f;
       for (int l = 0; l < 16; ++l) {
-        svalid[l] = 0;
-        if (!hit[l]) continue;
         // Sky hemisphere term with the canyon occlusion approximation, plus ground bounce.
-        const float zr = std::max(pz[l], 0.0f) * inv_ao_h;
+        const float zr = (pz[l] < 0.0f ? 0.0f : pz[l]) * inv_ao_h;
         const float ao = ao_min + (1.0f - ao_min) * zr / (1.0f + zr);
-        E[l] = ao * e_up * 0.5f * (1.0f + nz[l]) + e_ground * 0.5f * (1.0f - nz[l]);
-        const float c = nx[l] * sun_dir.x() + ny[l] * sun_dir.y() + nz[l] * sun_dir.z();
-        if (c <= 0.0f || e_sun <= 0.0f) continue;
-        svalid[l] = -1;
+        const float e = ao * e_up * 0.5f * (1.0f + nz[l]) + e_ground * 0.5f * (1.0f - nz[l]);
+        E[l] = hitm[l] ? e : 0.0f;
+        const float c = nx[l] * sx + ny[l] * sy + nz[l] * sz;
+        svalid[l] = hitm[l] & (c > 0.0f && sun_on ? -1 : 0);
         contrib[l] = e_sun * c;
         sh.org_x[l] = px[l] + bias * nx[l];
         sh.org_y[l] = py[l] + bias * ny[l];
         sh.org_z[l] = pz[l] + bias * nz[l];
-        sh.dir_x[l] = sun_dir.x();
-        sh.dir_y[l] = sun_dir.y();
-        sh.dir_z[l] = sun_dir.z();
+        sh.dir_x[l] = sx;
+        sh.dir_y[l] = sy;
+        sh.dir_z[l] = sz;
         sh.tfar[l] = kInf;
       }
       occlusion_pass(shadows);
@@ -488,8 +496,10 @@ struct Renderer::Impl {
       }
     }
     constexpr float kInvPi = 0.318309886f;
-    for (int l = 0; l < 16; ++l)
-      if (hit[l]) radiance[l] = albedo[l] * kInvPi * E[l] + emit[l];
+    for (int k = 0; k < nb; ++k) {
+      const int l = lane_of[k];
+      radiance[l] = albedo[l] * kInvPi * E[l] + emit[l];
+    }
   }
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -35,6 +36,9 @@ int poisson_small(float lambda, double u) {
   }
   return k;
 }
+
+typedef float v4f __attribute__((vector_size(16)));
+typedef int32_t v4i __attribute__((vector_size(16)));
 
 // Per-image constants of the pixel model.
 struct PixelModel {
@@ -118,15 +122,54 @@ void Sensor::expose(const ImageF& radiance, const std::vector<float>& vignette, 
   for (size_t d = 0; d < lut.size(); ++d) lut[d] = to_8bit(static_cast<double>(d));
   const int h = radiance.height, w = radiance.width;
   const PixelModel m = make_model(o_, e_per_L_s_, k0_, max_dn_, e);
+  // Chunks of a row in passes: per-pixel hashes and normal draws (scalar 64-bit integer work),
+  // the shot + read noise model of pixel_dn() for every pixel (float, branch-free, 4 lanes),
+  // then pixel_dn() itself where the mean is below 40 electrons (exact Poisson), then the 8-bit
+  // lookup. The same operations as calling pixel_dn() per pixel, so the same bytes; raw pointers
+  // because byte stores may alias everything a lambda captures by reference.
   tbb::parallel_for(tbb::blocked_range<int>(0, h, 8), [&](const tbb::blocked_range<int>& rows) {
+    const PixelModel pm = m;
+    const float* rad = radiance.data.data();
+    const float* vig = vignette.empty() ? nullptr : vignette.data();
+    uint8_t* out8 = out->data.data();
+    uint16_t* raw16 = raw ? raw->data() : nullptr;
+    const uint8_t* to8 = lut.data();
+    constexpr int kChunk = 64;
+    alignas(64) float mu_e[kChunk], nrm[kChunk];
+    alignas(64) int dn[kChunk];
+    uint64_t hs[kChunk];
     for (int y = rows.begin(); y < rows.end(); ++y)
-      for (int x = 0; x < w; ++x) {
-        const size_t i = static_cast<size_t>(y) * w + x;
-        const float v = vignette.empty() ? 1.0f : vignette[i];
-        const float dn = pixel_dn(m, radiance.data[i] * v * m.e_per_L, pixel_hash(frame_key, i));
-        const int d = static_cast<int>(dn);
-        out->data[i] = lut[d];
-        if (raw) (*raw)[i] = static_cast<uint16_t>(d);
+      for (int x0 = 0; x0 < w; x0 += kChunk) {
+        const int n = std::min(kChunk, w - x0);
+        const size_t i0 = static_cast<size_t>(y) * w + x0;
+        for (int j = 0; j < n; ++j) {
+          const float v = vig ? vig[i0 + j] : 1.0f;
+          mu_e[j] = rad[i0 + j] * v * pm.e_per_L;
+          hs[j] = pixel_hash(frame_key, i0 + j);
+          nrm[j] = byte_sum_normal(hs[j]);
+        }
+        for (int j = n; j < kChunk; ++j) mu_e[j] = 1e9f, nrm[j] = 0.0f;  // padding: not "small"
+        v4i small = {};
+        for (int j = 0; j < kChunk; j += 4) {
+          v4f e, z;
+          std::memcpy(&e, mu_e + j, sizeof e);
+          std::memcpy(&z, nrm + j, sizeof z);
+          const v4f mu = (e < 0.0f ? v4f{} : e) + pm.mu_d;
+          small |= mu < 40.0f;
+          const v4f a = mu + __builtin_ia32_sqrtps(mu + pm.var_r) * z;
+          const v4f electrons = pm.full_well < a ? v4f{} + pm.full_well : a;
+          const v4f yv = pm.black + pm.k * electrons;
+          const v4f yc = yv < 0.0f ? v4f{} : (pm.max_dn < yv ? v4f{} + pm.max_dn : yv);
+          const v4i d = __builtin_convertvector(yc + 0.5f, v4i);
+          std::memcpy(dn + j, &d, sizeof d);
+        }
+        if (small[0] | small[1] | small[2] | small[3])
+          for (int j = 0; j < n; ++j)
+            if ((mu_e[j] < 0.0f ? 0.0f : mu_e[j]) + pm.mu_d < 40.0f)
+              dn[j] = static_cast<int>(pixel_dn(pm, mu_e[j], hs[j]));
+        for (int j = 0; j < n; ++j) out8[i0 + j] = to8[dn[j]];
+        if (raw16)
+          for (int j = 0; j < n; ++j) raw16[i0 + j] = static_cast<uint16_t>(dn[j]);
       }
   });
 }
