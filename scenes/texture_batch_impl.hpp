@@ -12,9 +12,8 @@
 // the linker for baseline code): scalar helpers are repeated below.
 #include <cstdint>
 #include <cstring>
-#if MCVO_BATCH_WIDTH == 4 && !defined(__SSE4_1__)
-#include <emmintrin.h>
-#endif
+#include <utility>
+#include <immintrin.h>
 
 #include "scenes/texture.hpp"
 
@@ -50,13 +49,14 @@ inline vu mul(vu a, uint32_t c) {
 
 inline vf splat(float x) { return vf{} + x; }
 inline vi splati(int32_t x) { return vi{} + x; }
-inline bool any(vi m) {
-  int32_t b[kW];
-  std::memcpy(b, &m, sizeof m);
-  int32_t o = 0;
-  for (int i = 0; i < kW; ++i) o |= b[i];
-  return o != 0;
+inline int movemask(vi m) {
+#if MCVO_BATCH_WIDTH == 8
+  return _mm256_movemask_ps((__m256)m);
+#else
+  return _mm_movemask_ps((__m128)m);
+#endif
 }
+inline bool any(vi m) { return movemask(m) != 0; }
 inline vf sel(vi m, vf a, vf b) { return m ? a : b; }
 // std::min(a, b) = b < a ? b : a;  std::max(a, b) = a < b ? b : a;  std::clamp likewise.
 inline vf vmin(vf a, vf b) { return b < a ? b : a; }
@@ -64,23 +64,35 @@ inline vf vmax(vf a, vf b) { return a < b ? b : a; }
 inline vf vclamp(vf v, vf lo, vf hi) { return v < lo ? lo : (hi < v ? hi : v); }
 inline vf vabs(vf x) { return (vf)((vu)x & 0x7fffffffu); }
 inline vf copysign(vf mag, vf sgn) { return (vf)(((vu)mag & 0x7fffffffu) | ((vu)sgn & 0x80000000u)); }
-inline vf trunc_f(vf x) { return __builtin_convertvector(__builtin_convertvector(x, vi), vf); }
 inline vi to_int(vf x) { return __builtin_convertvector(x, vi); }
-// std::floor (exact, with the sign of zero; |x| >= 2^23 is already integral).
+#if MCVO_BATCH_WIDTH == 8
+// roundps (AVX): IEEE round-to-integral toward -inf / zero, which is std::floor / std::trunc
+// exactly (signed zeros included, large values unchanged).
+inline vf vfloor(vf x) { return (vf)_mm256_round_ps((__m256)x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC); }
+inline vf vtrunc(vf x) { return (vf)_mm256_round_ps((__m256)x, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC); }
+#else
+// std::floor and std::trunc on SSE2 (exact, with the sign of zero; |x| >= 2^23 is integral).
 inline vf vfloor(vf x) {
-  const vf t = trunc_f(x);
+  const vf t = __builtin_convertvector(__builtin_convertvector(x, vi), vf);
   const vf f = copysign(t > x ? t - 1.0f : t, x);
   return vabs(x) < 8388608.0f ? f : x;
 }
-// std::round: half away from zero.
+inline vf vtrunc(vf x) {
+  const vf t = copysign(__builtin_convertvector(__builtin_convertvector(x, vi), vf), x);
+  return vabs(x) < 8388608.0f ? t : x;
+}
+#endif
+// std::round: half away from zero (x - trunc(x) is exact).
 inline vf vround(vf x) {
-  const vf t = trunc_f(x);
-  const vf r = copysign(vabs(x - t) >= 0.5f ? t + copysign(splat(1.0f), x) : t, x);
-  return vabs(x) < 8388608.0f ? r : x;
+  const vf t = vtrunc(x);
+  return copysign(vabs(x - t) >= 0.5f ? vabs(t) + 1.0f : vabs(t), x);
 }
 
-inline vu hash_2i(vi i, vi j, uint32_t seed) {
-  vu h = mul((vu)i, 0x8da6b343U) + mul((vu)j, 0xd8163841U) + seed * 0xcb1ab31fU;
+// hash_2i of texture.hpp, split after its linear combination (i C1 + j C2 + seed C3 mod 2^32),
+// so that the four corners of a noise cell share it: (i + 1) C1 = i C1 + C1.
+constexpr uint32_t kHi = 0x8da6b343U, kHj = 0xd8163841U;
+inline vu hash_lin(vi i, vi j, uint32_t seed) { return mul((vu)i, kHi) + mul((vu)j, kHj) + seed * 0xcb1ab31fU; }
+inline vu hash_mix(vu h) {
   h ^= h >> 15;
   h = mul(h, 0x2c1b3c6dU);
   h ^= h >> 12;
@@ -88,6 +100,7 @@ inline vu hash_2i(vi i, vi j, uint32_t seed) {
   h ^= h >> 15;
   return h;
 }
+inline vu hash_2i(vi i, vi j, uint32_t seed) { return hash_mix(hash_lin(i, j, seed)); }
 inline vf to_unit(vu h) { return __builtin_convertvector((vi)(h >> 8), vf) * (1.0f / 16777216.0f); }
 
 inline vf value_noise(vf x, vf y, uint32_t seed) {
@@ -96,8 +109,9 @@ inline vf value_noise(vf x, vf y, uint32_t seed) {
   vf tx = x - fx, ty = y - fy;
   tx = tx * tx * (3.0f - 2.0f * tx);
   ty = ty * ty * (3.0f - 2.0f * ty);
-  const vf a = to_unit(hash_2i(ix, iy, seed)), b = to_unit(hash_2i(ix + 1, iy, seed));
-  const vf c = to_unit(hash_2i(ix, iy + 1, seed)), d = to_unit(hash_2i(ix + 1, iy + 1, seed));
+  const vu h = hash_lin(ix, iy, seed);
+  const vf a = to_unit(hash_mix(h)), b = to_unit(hash_mix(h + kHi));
+  const vf c = to_unit(hash_mix(h + kHj)), d = to_unit(hash_mix(h + (kHi + kHj)));
   return (a + (b - a) * tx) + ((c + (d - c) * tx) - (a + (b - a) * tx)) * ty;
 }
 
@@ -309,17 +323,28 @@ void shade_facade_v(const ShadingScene& sc, const PackedObject& o, vf s, vf t, v
   *nir = mn;
 }
 
+// Lanes k0 .. k0 + kW - 1 of a group (idx ascending; past its end the last lane repeats): one
+// vector load or store when they are consecutive lanes of the batch, else lane by lane (built in
+// registers, not through memory, to avoid store-forwarding stalls).
+inline bool contiguous(const int* idx, int k0, int m) { return k0 + kW <= m && idx[k0 + kW - 1] - idx[k0] == kW - 1; }
+template <int... K>
+inline vf gather(const float* base, const int* idx, int k0, int m, std::integer_sequence<int, K...>) {
+  return vf{base[idx[k0 + K < m ? k0 + K : m - 1]]...};
+}
 inline vf load(const float* base, const int* idx, int k0, int m) {
-  float v[kW];
-  for (int k = 0; k < kW; ++k) v[k] = base[idx[k0 + k < m ? k0 + k : m - 1]];
-  vf r;
-  std::memcpy(&r, v, sizeof r);
-  return r;
+  if (contiguous(idx, k0, m)) {
+    vf r;
+    std::memcpy(&r, base + idx[k0], sizeof r);
+    return r;
+  }
+  return gather(base, idx, k0, m, std::make_integer_sequence<int, kW>{});
 }
 inline void store(vf x, float* base, const int* idx, int k0, int m) {
-  float v[kW];
-  std::memcpy(v, &x, sizeof x);
-  for (int k = 0; k < kW && k0 + k < m; ++k) base[idx[k0 + k]] = v[k];
+  if (contiguous(idx, k0, m)) {
+    std::memcpy(base + idx[k0], &x, sizeof x);
+    return;
+  }
+  for (int k = 0; k < kW && k0 + k < m; ++k) base[idx[k0 + k]] = x[k];
 }
 
 }  // namespace
@@ -328,40 +353,73 @@ void shade_surfaces(const ShadingScene& sc, SurfaceBatch* b) {
   const PackedObject* objects = sc.objects.data();
   const PackedMaterial* materials = sc.materials.data();
   const int n = b->n;
-  float s[SurfaceBatch::kMax], t[SurfaceBatch::kMax];
+  static_assert(SurfaceBatch::kMax % kW == 0);
+  alignas(32) float s[SurfaceBatch::kMax], t[SurfaceBatch::kMax];
   uint32_t key[SurfaceBatch::kMax];
+  std::memset(b->emit_vis, 0, n * sizeof(float));
+  std::memset(b->emit_nir, 0, n * sizeof(float));
+  std::memset(b->image, 0xff, n * sizeof(int));  // -1
+  std::memset(b->img_s, 0, n * sizeof(float));
+  std::memset(b->img_t, 0, n * sizeof(float));
+  std::memset(b->img_w, 0, n * sizeof(float));
   // Surface coordinates as in shade_surface(); group key: object, and whether the facade applies.
-  for (int i = 0; i < n; ++i) {
-    const PackedObject& o = objects[b->object[i]];
-    const float anx = __builtin_fabsf(b->nx[i]), any_ = __builtin_fabsf(b->ny[i]), anz = __builtin_fabsf(b->nz[i]);
-    const bool vertical = anz < 0.7f;
-    if (!vertical) {
-      s[i] = b->px[i] - o.ox;
-      t[i] = b->py[i] - o.oy;
-    } else if (anx > any_) {
-      s[i] = b->py[i] - o.oy;
-      t[i] = b->pz[i] - o.oz;
-    } else {
-      s[i] = b->px[i] - o.ox;
-      t[i] = b->pz[i] - o.oz;
+  bool uniform = true;
+  bool one_object = true;
+  for (int i = 1; i < n; ++i) one_object &= b->object[i] == b->object[0];
+  if (one_object) {
+    // The common case (a packet on one surface): vectors over the lanes, the object's origin
+    // broadcast. Lanes past n compute garbage that nothing reads.
+    const PackedObject& o = objects[b->object[0]];
+    uint32_t vertical_bits = 0;
+    for (int k0 = 0; k0 < n; k0 += kW) {
+      vf px, py, pz, nx, ny, nz;
+      std::memcpy(&px, b->px + k0, sizeof px);
+      std::memcpy(&py, b->py + k0, sizeof py);
+      std::memcpy(&pz, b->pz + k0, sizeof pz);
+      std::memcpy(&nx, b->nx + k0, sizeof nx);
+      std::memcpy(&ny, b->ny + k0, sizeof ny);
+      std::memcpy(&nz, b->nz + k0, sizeof nz);
+      const vi vertical = vabs(nz) < 0.7f;
+      const vf sx = px - o.ox, sy = py - o.oy, sz = pz - o.oz;
+      const vf sv = sel(vertical & (vabs(nx) > vabs(ny)), sy, sx), tv = sel(vertical, sz, sy);
+      std::memcpy(s + k0, &sv, sizeof sv);
+      std::memcpy(t + k0, &tv, sizeof tv);
+      vertical_bits |= static_cast<uint32_t>(movemask(vertical)) << k0;
     }
-    key[i] = b->object[i] * 2u + (o.facade >= 0 && vertical ? 1u : 0u);
-    b->emit_vis[i] = b->emit_nir[i] = 0.0f;
-    b->image[i] = -1;
-    b->img_s[i] = b->img_t[i] = b->img_w[i] = 0.0f;
+    vertical_bits &= n < 32 ? (1u << n) - 1 : ~0u;
+    const uint32_t obj2 = b->object[0] * 2u;
+    for (int i = 0; i < n; ++i) key[i] = obj2 + (o.facade >= 0 && (vertical_bits >> i & 1u) ? 1u : 0u);
+    uniform = o.facade < 0 || vertical_bits == 0 || vertical_bits == (n < 32 ? (1u << n) - 1 : ~0u);
+  } else {
+    for (int i = 0; i < n; ++i) {
+      const PackedObject& o = objects[b->object[i]];
+      const float anx = __builtin_fabsf(b->nx[i]), any_ = __builtin_fabsf(b->ny[i]), anz = __builtin_fabsf(b->nz[i]);
+      const bool vertical = anz < 0.7f;
+      const float sx = b->px[i] - o.ox, sy = b->py[i] - o.oy, sz = b->pz[i] - o.oz;
+      s[i] = vertical && anx > any_ ? sy : sx;
+      t[i] = vertical ? sz : sy;
+      key[i] = b->object[i] * 2u + (o.facade >= 0 && vertical ? 1u : 0u);
+      uniform &= key[i] == key[0];
+    }
   }
   bool done[SurfaceBatch::kMax] = {};
   int idx[SurfaceBatch::kMax];
   for (int i = 0; i < n; ++i) {
     if (done[i]) continue;
     int m = 0;
-    for (int j = i; j < n; ++j)
-      if (!done[j] && key[j] == key[i]) {
-        idx[m++] = j;
-        done[j] = true;
-      }
-    const PackedObject& o = objects[b->object[i]];
-    const bool facade = key[i] & 1u;
+    if (uniform) {
+      for (; m < n; ++m) idx[m] = m;
+      i = n;
+    } else {
+      for (int j = i; j < n; ++j)
+        if (!done[j] && key[j] == key[i]) {
+          idx[m++] = j;
+          done[j] = true;
+        }
+    }
+    const int i0 = idx[0];
+    const PackedObject& o = objects[b->object[i0]];
+    const bool facade = key[i0] & 1u;
     const PackedMaterial& mat = materials[o.material];
     if (!facade && mat.pattern == Pattern::kImage) {
       for (int k = 0; k < m; ++k) {
