@@ -57,12 +57,15 @@ TEST_P(EndToEnd, RenderTrackScore) {
 
 INSTANTIATE_TEST_SUITE_P(Lighting, EndToEnd,
                          // Measured at 6fbb7dd (320x240, 4 s, 80 frames, 24.5 m, every frame tracked),
-                         // the first commit whose VO repeats bit for bit (repeated runs give the same
-                         // figures): day ATE 0.570 m / end-point 6.19 % (46 keyframes; the tracker
-                         // breaks down for about 10 frames at full speed near the end, see docs/vo.md),
-                         // nir 0.122 m / 0.92 %, unlit 0.111 m / 0.52 %. Thresholds about twice these.
+                         // the first commit whose VO repeats bit for bit: day ATE 0.570 m / end-point
+                         // 6.19 % (the tracker breaks down for about 10 frames at full speed near the
+                         // end, see docs/vo.md), nir 0.122 m / 0.92 %, unlit 0.111 m / 0.52 %. The VO
+                         // is sensitive to last-bit changes of its input (another libm or CPU could
+                         // make them): the same frames read back from disk gave day 0.53 m / 5.7 %,
+                         // nir 0.09 m / 0.60 %, unlit 0.59 m / 4.27 %. Thresholds are about twice
+                         // the worst of the two.
                          ::testing::Values(E2eCase{"day", 0.95, 1.2, 12.0}, E2eCase{"nir", 0.95, 0.25, 2.0},
-                                           E2eCase{"unlit", 0.95, 0.25, 1.1}),
+                                           E2eCase{"unlit", 0.95, 1.2, 8.5}),
                          [](const auto& info) { return info.param.lighting; });
 
 }  // namespace
