@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -307,41 +308,50 @@ struct Renderer::Impl {
     bool hit[16];
     scenes::SurfaceBatch sb;
     int lane_of[16];
-    uint32_t prim_of[16];
     int nb = 0;
     for (int l = 0; l < 16; ++l) {
       hit[l] = hitm[l] != 0;
-      if (!hit[l]) {
-        radiance[l] = L.valid[l] ? sky_radiance(L.dz[l]) : 0.0f;
-        t_hit[l] = kInf;
-        continue;
+      t_hit[l] = hit[l] ? rh.ray.tfar[l] : kInf;
+      if (hit[l]) lane_of[nb++] = l;
+      else radiance[l] = L.valid[l] ? sky_radiance(L.dz[l]) : 0.0f;
+    }
+    if (nb == 16) {
+      // Every lane hit (the common case): plain copies.
+      std::memcpy(sb.px, px, sizeof px);
+      std::memcpy(sb.py, py, sizeof py);
+      std::memcpy(sb.pz, pz, sizeof pz);
+      std::memcpy(sb.nx, nx, sizeof nx);
+      std::memcpy(sb.ny, ny, sizeof ny);
+      std::memcpy(sb.nz, nz, sizeof nz);
+      std::memcpy(sb.footprint, fp, sizeof fp);
+    } else {
+      for (int k = 0; k < nb; ++k) {
+        const int l = lane_of[k];
+        sb.px[k] = px[l];
+        sb.py[k] = py[l];
+        sb.pz[k] = pz[l];
+        sb.nx[k] = nx[l];
+        sb.ny[k] = ny[l];
+        sb.nz[k] = nz[l];
+        sb.footprint[k] = fp[l];
       }
-      t_hit[l] = rh.ray.tfar[l];
-      const uint32_t prim = rh.hit.primID[l];
-      const int k = nb++;
-      lane_of[k] = l;
-      prim_of[k] = prim;
-      sb.px[k] = px[l];
-      sb.py[k] = py[l];
-      sb.pz[k] = pz[l];
-      sb.nx[k] = nx[l];
-      sb.ny[k] = ny[l];
-      sb.nz[k] = nz[l];
-      sb.footprint[k] = fp[l];
-      sb.object[k] = desc.triangle_object[prim];
-      sb.u[k] = sb.v[k] = 0.0f;
     }
-    for (int k = 0; k < nb; ++k) {
-      if (!shading.objects[sb.object[k]].has_uv) continue;
-      const int l = lane_of[k];
-      const auto& tri = desc.triangles[prim_of[k]];
-      const float bu = rh.hit.u[l], bv = rh.hit.v[l];
-      const auto& a = desc.uvs[tri[0]];
-      const auto& b = desc.uvs[tri[1]];
-      const auto& c = desc.uvs[tri[2]];
-      sb.u[k] = (1 - bu - bv) * a.x() + bu * b.x() + bv * c.x();
-      sb.v[k] = (1 - bu - bv) * a.y() + bu * b.y() + bv * c.y();
-    }
+    const uint32_t* tri_object = desc.triangle_object.data();
+    for (int k = 0; k < nb; ++k) sb.object[k] = tri_object[rh.hit.primID[lane_of[k]]];
+    std::memset(sb.u, 0, nb * sizeof(float));
+    std::memset(sb.v, 0, nb * sizeof(float));
+    if (!desc.uvs.empty())  // only scenes with uv meshes
+      for (int k = 0; k < nb; ++k) {
+        if (!shading.objects[sb.object[k]].has_uv) continue;
+        const int l = lane_of[k];
+        const auto& tri = desc.triangles[rh.hit.primID[l]];
+        const float bu = rh.hit.u[l], bv = rh.hit.v[l];
+        const auto& a = desc.uvs[tri[0]];
+        const auto& b = desc.uvs[tri[1]];
+        const auto& c = desc.uvs[tri[2]];
+        sb.u[k] = (1 - bu - bv) * a.x() + bu * b.x() + bv * c.x();
+        sb.v[k] = (1 - bu - bv) * a.y() + bu * b.y() + bv * c.y();
+      }
     Vec3f lo = Vec3f::Constant(kInf), hi = Vec3f::Constant(-kInf);
     if (!lamps.empty())
       for (int l = 0; l < 16; ++l)
@@ -357,7 +367,7 @@ struct Renderer::Impl {
       emit[l] = nir ? sb.emit_nir[k] : sb.emit_vis[k];
       if (sb.image[k] >= 0 && texsys) {
         const scenes::PackedObject& obj = shading.objects[sb.object[k]];
-        const auto& tri = desc.triangles[prim_of[k]];
+        const auto& tri = desc.triangles[rh.hit.primID[l]];
         OIIO::TextureOpt opt;
         float w = sb.img_w[k];
         if (obj.has_uv) {
