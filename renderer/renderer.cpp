@@ -690,7 +690,9 @@ void Renderer::render(int cam, const std::vector<SE3>& T_world_body, const SE3& 
                 if (x >= W || y >= H) continue;
                 const size_t pi = static_cast<size_t>(y) * W + x;
                 Vec3f b;
-                const uint64_t key = mix64((static_cast<uint64_t>(cam) << 48) ^ (pi << 8) ^ static_cast<uint64_t>(s));
+                // Sub-pixel jitter and blur time key (unused at 1 spp without blur).
+                const uint64_t key =
+                    centre_only ? 0 : mix64((static_cast<uint64_t>(cam) << 48) ^ (pi << 8) ^ static_cast<uint64_t>(s));
                 if (spp == 1) {
                   if (!C.valid[pi]) continue;
                   b = C.bearings[pi];
