@@ -67,6 +67,37 @@ struct Pose {
   std::vector<Vec3f> illum_pos, illum_dir;  // NIR illuminators in world
 };
 
+// Pixel-centre rays of the 4x4 packet at (px0, py0) (lane l: x = px0 + (l & 3), y = py0 + (l >> 2)):
+// valid[l] = -1 where the pixel lies in the image and has a bearing; direction = R * bearing with
+// the sums in Eigen's order, R(i,0) b0 + (R(i,1) b1 + R(i,2) b2); bearing z. Branch-free through
+// raw pointers (lanes outside the image read pixel 0 and are invalid). The full pipeline at 1 spp
+// without blur and the bare traversal benchmark both generate their rays here. Returns the
+// number of valid lanes.
+inline int centre_rays(const CamData& C, const Pose& P, int W, int H, int px0, int py0, int* valid, float* dx,
+                       float* dy, float* dz, float* bz) {
+  static_assert(sizeof(Vec3f) == 3 * sizeof(float));
+  const float* bear = C.bearings.data()->data();
+  const uint8_t* ok = C.valid.data();
+  const float r00 = P.R(0, 0), r01 = P.R(0, 1), r02 = P.R(0, 2);
+  const float r10 = P.R(1, 0), r11 = P.R(1, 1), r12 = P.R(1, 2);
+  const float r20 = P.R(2, 0), r21 = P.R(2, 1), r22 = P.R(2, 2);
+  int n = 0;
+  for (int l = 0; l < 16; ++l) {
+    const int x = px0 + (l & 3), y = py0 + (l >> 2);
+    const bool in = x < W && y < H;
+    const size_t pi = in ? static_cast<size_t>(y) * W + x : 0;
+    const float bx = bear[3 * pi], by = bear[3 * pi + 1], bzz = bear[3 * pi + 2];
+    const bool v = in && ok[pi];
+    valid[l] = v ? -1 : 0;
+    n += v;
+    dx[l] = r00 * bx + (r01 * by + r02 * bzz);
+    dy[l] = r10 * bx + (r11 * by + r12 * bzz);
+    dz[l] = r20 * bx + (r21 * by + r22 * bzz);
+    bz[l] = bzz;
+  }
+  return n;
+}
+
 // One packet's per-lane state.
 struct Lanes {
   alignas(64) int valid[16];
@@ -683,6 +714,16 @@ void Renderer::render(int cam, const std::vector<SE3>& T_world_body, const SE3& 
           for (int px0 = tx0; px0 < std::min(tx0 + kTile, W); px0 += kPacket) {
             for (int l = 0; l < 16; ++l) acc[l] = 0.0f;
             for (int s = 0; s < spp; ++s) {
+              if (centre_only) {
+                const Pose& P = poses[0];
+                centre_rays(C, P, W, H, px0, py0, L.valid, L.dx, L.dy, L.dz, L.bz);
+                for (int l = 0; l < 16; ++l) {
+                  L.slot[l] = 0;
+                  L.ox[l] = P.o.x();
+                  L.oy[l] = P.o.y();
+                  L.oz[l] = P.o.z();
+                }
+              } else
               for (int l = 0; l < 16; ++l) {
                 const int x = px0 + (l & 3), y = py0 + (l >> 2);
                 L.valid[l] = 0;
@@ -804,17 +845,11 @@ uint64_t Renderer::trace_only(int cam, const SE3& T_world_body) const {
           for (int px0 = tx0; px0 < std::min(tx0 + kTile, W); px0 += kPacket) {
             RTCRayHit16 rh;
             alignas(64) int valid[16];
+            alignas(64) float dx[16], dy[16], dz[16], bz[16];
+            n += centre_rays(C, P, W, H, px0, py0, valid, dx, dy, dz, bz);
             for (int l = 0; l < 16; ++l) {
-              const int x = px0 + (l & 3), y = py0 + (l >> 2);
-              valid[l] = 0;
               rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
-              if (x >= W || y >= H) continue;
-              const size_t pi = static_cast<size_t>(y) * W + x;
-              if (!C.valid[pi]) continue;
-              const Vec3f d = P.R * C.bearings[pi];
-              valid[l] = -1;
-              set_primary_ray(rh, l, P.o.x(), P.o.y(), P.o.z(), d.x(), d.y(), d.z());
-              ++n;
+              set_primary_ray(rh, l, P.o.x(), P.o.y(), P.o.z(), dx[l], dy[l], dz[l]);
             }
             rtcIntersect16(valid, I.scene, &ctx, &rh);
             if (!day) continue;
