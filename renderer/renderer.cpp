@@ -52,10 +52,21 @@ float reach_window(float d, float reach) {
   return smoothstep01((reach - d) / (0.2f * reach));
 }
 
+// The pixel-centre bearings of one 4x4 packet, lanes as in the packet (x = px0 + (l & 3),
+// y = py0 + (l >> 2)); valid -1 where the pixel is in the image and has a bearing.
+struct alignas(64) PacketBearings {
+  float bx[16], by[16], bz[16];
+  int32_t valid[16];
+};
+
 struct CamData {
   Camera camera;
   SE3 T_body_cam;
   std::vector<Vec3f> bearings;   // pixel-centre unit bearings (camera frame)
+  // The same bearings packet by packet, tiles in order, the 16 packets of a tile in order: the
+  // ray generator streams through memory.
+  std::vector<PacketBearings> packets;
+  int ntx = 0;                   // tiles per image row
   std::vector<uint8_t> valid;    // bearing exists (fisheye field of view)
   std::vector<float> vignette;   // relative illumination
   float pixel_angle = 0.0f;      // radians per pixel near the centre
@@ -69,27 +80,22 @@ struct Pose {
 
 // Pixel-centre rays of the 4x4 packet at (px0, py0) (lane l: x = px0 + (l & 3), y = py0 + (l >> 2)):
 // valid[l] = -1 where the pixel lies in the image and has a bearing; direction = R * bearing with
-// the sums in Eigen's order, R(i,0) b0 + (R(i,1) b1 + R(i,2) b2); bearing z. Branch-free through
-// raw pointers (lanes outside the image read pixel 0 and are invalid). The full pipeline at 1 spp
-// without blur and the bare traversal benchmark both generate their rays here. Returns the
-// number of valid lanes.
-inline int centre_rays(const CamData& C, const Pose& P, int W, int H, int px0, int py0, int* valid, float* dx,
-                       float* dy, float* dz, float* bz) {
-  static_assert(sizeof(Vec3f) == 3 * sizeof(float));
-  const float* bear = C.bearings.data()->data();
-  const uint8_t* ok = C.valid.data();
+// the sums in Eigen's order, R(i,0) b0 + (R(i,1) b1 + R(i,2) b2); bearing z. From the packet-
+// ordered bearings, branch-free. The full pipeline at 1 spp without blur and the bare traversal
+// benchmark both generate their rays here. Returns the number of valid lanes.
+inline int centre_rays(const CamData& C, const Pose& P, int px0, int py0, int* valid, float* dx, float* dy, float* dz,
+                       float* bz) {
+  const int tile = (py0 / kTile) * C.ntx + px0 / kTile;
+  const PacketBearings& B = C.packets[static_cast<size_t>(tile) * 16 + ((py0 % kTile) / kPacket) * 4 +
+                                      (px0 % kTile) / kPacket];
   const float r00 = P.R(0, 0), r01 = P.R(0, 1), r02 = P.R(0, 2);
   const float r10 = P.R(1, 0), r11 = P.R(1, 1), r12 = P.R(1, 2);
   const float r20 = P.R(2, 0), r21 = P.R(2, 1), r22 = P.R(2, 2);
   int n = 0;
   for (int l = 0; l < 16; ++l) {
-    const int x = px0 + (l & 3), y = py0 + (l >> 2);
-    const bool in = x < W && y < H;
-    const size_t pi = in ? static_cast<size_t>(y) * W + x : 0;
-    const float bx = bear[3 * pi], by = bear[3 * pi + 1], bzz = bear[3 * pi + 2];
-    const bool v = in && ok[pi];
-    valid[l] = v ? -1 : 0;
-    n += v;
+    const float bx = B.bx[l], by = B.by[l], bzz = B.bz[l];
+    valid[l] = B.valid[l];
+    n -= B.valid[l];
     dx[l] = r00 * bx + (r01 * by + r02 * bzz);
     dy[l] = r10 * bx + (r11 * by + r12 * bzz);
     dz[l] = r20 * bx + (r21 * by + r22 * bzz);
@@ -601,6 +607,24 @@ Renderer::Renderer(scenes::SceneDesc scene, const Rig& rig, Lighting lighting, c
         c.vignette[i] = static_cast<float>((1.0 - s) + s * cz * cz * cz * cz);
       }
     c.pixel_angle = static_cast<float>(1.0 / rc.camera.intrinsics()[0]);
+    c.ntx = (W + kTile - 1) / kTile;
+    const int nty = (H + kTile - 1) / kTile;
+    c.packets.resize(static_cast<size_t>(c.ntx) * nty * 16);
+    for (int ty = 0; ty < nty; ++ty)
+      for (int tx = 0; tx < c.ntx; ++tx)
+        for (int k = 0; k < 16; ++k) {
+          PacketBearings& B = c.packets[(static_cast<size_t>(ty) * c.ntx + tx) * 16 + k];
+          const int px0 = tx * kTile + (k % 4) * kPacket, py0 = ty * kTile + (k / 4) * kPacket;
+          for (int l = 0; l < 16; ++l) {
+            const int x = px0 + (l & 3), y = py0 + (l >> 2);
+            const bool in = x < W && y < H;
+            const size_t i = in ? static_cast<size_t>(y) * W + x : 0;
+            B.valid[l] = in && c.valid[i] ? -1 : 0;
+            B.bx[l] = c.bearings[i].x();
+            B.by[l] = c.bearings[i].y();
+            B.bz[l] = c.bearings[i].z();
+          }
+        }
     I.cams.push_back(std::move(c));
   }
 
@@ -716,7 +740,7 @@ void Renderer::render(int cam, const std::vector<SE3>& T_world_body, const SE3& 
             for (int s = 0; s < spp; ++s) {
               if (centre_only) {
                 const Pose& P = poses[0];
-                centre_rays(C, P, W, H, px0, py0, L.valid, L.dx, L.dy, L.dz, L.bz);
+                centre_rays(C, P, px0, py0, L.valid, L.dx, L.dy, L.dz, L.bz);
                 for (int l = 0; l < 16; ++l) {
                   L.slot[l] = 0;
                   L.ox[l] = P.o.x();
@@ -846,7 +870,7 @@ uint64_t Renderer::trace_only(int cam, const SE3& T_world_body) const {
             RTCRayHit16 rh;
             alignas(64) int valid[16];
             alignas(64) float dx[16], dy[16], dz[16], bz[16];
-            n += centre_rays(C, P, W, H, px0, py0, valid, dx, dy, dz, bz);
+            n += centre_rays(C, P, px0, py0, valid, dx, dy, dz, bz);
             for (int l = 0; l < 16; ++l) {
               rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
               set_primary_ray(rh, l, P.o.x(), P.o.y(), P.o.z(), dx[l], dy[l], dz[l]);
