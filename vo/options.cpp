@@ -155,7 +155,7 @@ void read_vo_options(ConfigReader& r, VoOptions* o) {
     c.read("rotation_hypothesis_deg", t.rotation_hypothesis_deg, "small-rotation hypothesis angle", 1e-9, 30);
     c.read("max_hypotheses", t.max_hypotheses, "motion hypotheses tried after the first fails", 1, 100);
     c.read("coarse_screen_iterations", t.coarse_screen_iterations, "LM iterations per hypothesis on the coarsest level", 0, 50);
-    c.read("max_step_m", t.max_step_m, "relative translation beyond which tracking diverged", 1e-9);
+    c.read("max_step_m", t.max_step_m, "translation away from the initial guess (prediction) beyond which tracking diverged", 1e-9);
     c.finish();
   }
   {

@@ -54,7 +54,7 @@ struct TrackerOptions {
   double rotation_hypothesis_deg = 1.0;
   int max_hypotheses = 30;             // constant/double/half/zero + small rotations
   int coarse_screen_iterations = 3;    // LM iterations per hypothesis on the coarsest level
-  double max_step_m = 3.0;             // a relative translation beyond this is divergence
+  double max_step_m = 3.0;             // moving this far from the prediction is divergence
   std::string check() const;
 };
 

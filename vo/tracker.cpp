@@ -319,7 +319,9 @@ TrackResult Tracker::track(const FramePyramids& target, const TrackState& init, 
   for (const Vec2& a : s.affine) affine_ok = affine_ok && a.allFinite() && std::abs(a.x()) <= opt_.max_affine_a;
   if (!s.T_target_host.is_finite() || !std::isfinite(res.rmse)) {
     res.failure = "non-finite";
-  } else if (s.T_target_host.translation().norm() > opt_.max_step_m) {
+  } else if ((s.T_target_host * init.T_target_host.inverse()).translation().norm() > opt_.max_step_m) {
+    // Measured from the initial guess, not from the keyframe: a keyframe several frames back
+    // (KITTI: 1.2 m per frame) is no sign of divergence, a jump away from the prediction is.
     res.failure = "diverged (translation)";
   } else if (!affine_ok) {
     res.failure = "diverged (affine)";
