@@ -147,12 +147,13 @@ struct SurfaceBatch {
 };
 // shade_surface() for every lane of the batch, with bit-identical results: lanes are grouped
 // by object (and facade or not) and each group is evaluated across lanes with SIMD vectors
-// (texture_batch_impl.hpp; AVX2 when the CPU has it); image-textured lanes fall back to
-// shade_surface().
+// (texture_batch_impl.hpp; AVX2 or AVX-512 when the CPU has it); image-textured lanes fall
+// back to shade_surface().
 void shade_surfaces(const ShadingScene& scene, SurfaceBatch* batch);
-// For tests: the AVX2 build (8 lanes) when avx2 and the CPU has it, else the SSE2 build (4 lanes).
-void shade_surfaces_variant(const ShadingScene& scene, SurfaceBatch* batch, bool avx2);
-bool shade_surfaces_avx2_available();
+// For tests: the build of a level (0 SSE2, 4 lanes; 1 AVX2, 8 lanes; 2 AVX-512, 16 lanes),
+// capped at the best level the CPU runs (shade_surfaces_level(), which shade_surfaces() uses).
+void shade_surfaces_variant(const ShadingScene& scene, SurfaceBatch* batch, int level);
+int shade_surfaces_level();
 
 // Modulation factor (mean ~1) of a material's pattern at surface coordinates (s, t) in metres.
 float pattern_factor(const PackedMaterial& m, float s, float t, float w, uint32_t seed);

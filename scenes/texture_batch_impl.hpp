@@ -1,8 +1,8 @@
 // The body of shade_surfaces(): the procedural shading of texture.cpp evaluated across the
 // lanes of a ray packet with SIMD vectors (GCC vector extensions). Included by
-// texture_batch.cpp (baseline SSE2, 4 lanes per vector) and texture_batch_avx2.cpp (compiled
-// with -mavx2, 8 lanes; chosen at run time when the CPU has AVX2), each inside its own
-// namespace MCVO_BATCH_NS with MCVO_BATCH_WIDTH lanes. Every function mirrors its scalar twin
+// texture_batch.cpp (baseline SSE2, 4 lanes per vector), texture_batch_avx2.cpp (-mavx2,
+// 8 lanes) and texture_batch_avx512.cpp (-mavx512f/dq/bw/vl, 16 lanes), chosen at run time by
+// the CPU, each inside its own namespace MCVO_BATCH_NS with MCVO_BATCH_WIDTH lanes. Every function mirrors its scalar twin
 // in texture.hpp / texture.cpp operation for operation (same operands, same order,
 // std::min/max/clamp/floor/round semantics including signed zeros, no FMA contraction), so
 // the results are bit-identical to shade_surface() on either path; branches of the scalar code
@@ -50,7 +50,9 @@ inline vu mul(vu a, uint32_t c) {
 inline vf splat(float x) { return vf{} + x; }
 inline vi splati(int32_t x) { return vi{} + x; }
 inline int movemask(vi m) {
-#if MCVO_BATCH_WIDTH == 8
+#if MCVO_BATCH_WIDTH == 16
+  return _mm512_movepi32_mask((__m512i)m);
+#elif MCVO_BATCH_WIDTH == 8
   return _mm256_movemask_ps((__m256)m);
 #else
   return _mm_movemask_ps((__m128)m);
@@ -65,7 +67,14 @@ inline vf vclamp(vf v, vf lo, vf hi) { return v < lo ? lo : (hi < v ? hi : v); }
 inline vf vabs(vf x) { return (vf)((vu)x & 0x7fffffffu); }
 inline vf copysign(vf mag, vf sgn) { return (vf)(((vu)mag & 0x7fffffffu) | ((vu)sgn & 0x80000000u)); }
 inline vi to_int(vf x) { return __builtin_convertvector(x, vi); }
-#if MCVO_BATCH_WIDTH == 8
+#if MCVO_BATCH_WIDTH == 16
+// vrndscaleps (AVX-512), as roundps below (maskz form: GCC 12's unmasked one reads an
+// uninitialised source).
+inline vf vfloor(vf x) {
+  return (vf)_mm512_maskz_roundscale_ps(0xFFFF, (__m512)x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+}
+inline vf vtrunc(vf x) { return (vf)_mm512_maskz_roundscale_ps(0xFFFF, (__m512)x, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC); }
+#elif MCVO_BATCH_WIDTH == 8
 // roundps (AVX): IEEE round-to-integral toward -inf / zero, which is std::floor / std::trunc
 // exactly (signed zeros included, large values unchanged).
 inline vf vfloor(vf x) { return (vf)_mm256_round_ps((__m256)x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC); }

@@ -98,8 +98,8 @@ uint32_t bits(float x) {
 
 // The SIMD batch shading is the scalar shading, bit for bit: random points on the city's
 // triangles (facades, roofs, cars, trees, ...) and on its streets (markings), footprints from
-// 0 to 5 m, batches of 1..16 lanes mixing objects, and batches of one object; both builds
-// (SSE2, and AVX2 where the CPU has it).
+// 0 to 5 m, batches of 1..16 lanes mixing objects, and batches of one object; every build
+// (SSE2, and AVX2 / AVX-512 where the CPU has them).
 TEST(Texture, BatchMatchesScalarShading) {
   SceneDesc scene;
   add_standard_materials(&scene);
@@ -172,14 +172,17 @@ TEST(Texture, BatchMatchesScalarShading) {
       batch.footprint[l] = qs[l].footprint;
       batch.object[l] = qs[l].object;
     }
-    SurfaceBatch wide = batch;
-    shade_surfaces_variant(sc, &batch, false);
-    shade_surfaces_variant(sc, &wide, true);
+    SurfaceBatch wide = batch, widest = batch;
+    shade_surfaces_variant(sc, &batch, 0);
+    shade_surfaces_variant(sc, &wide, 1);
+    shade_surfaces_variant(sc, &widest, 2);
     for (int l = 0; l < batch.n; ++l) {
       const SurfaceSample r = shade_surface(sc, qs[l]);
-      ASSERT_EQ(bits(wide.vis[l]), bits(r.vis)) << trial << " lane " << l << " object " << qs[l].object;
-      ASSERT_EQ(bits(wide.nir[l]), bits(r.nir)) << trial << " lane " << l;
-      ASSERT_EQ(bits(wide.emit_vis[l]), bits(r.emit_vis)) << trial << " lane " << l;
+      for (const SurfaceBatch* w : {&wide, &widest}) {
+        ASSERT_EQ(bits(w->vis[l]), bits(r.vis)) << trial << " lane " << l << " object " << qs[l].object;
+        ASSERT_EQ(bits(w->nir[l]), bits(r.nir)) << trial << " lane " << l;
+        ASSERT_EQ(bits(w->emit_vis[l]), bits(r.emit_vis)) << trial << " lane " << l;
+      }
       ASSERT_EQ(bits(batch.vis[l]), bits(r.vis)) << trial << " lane " << l << " object " << qs[l].object;
       ASSERT_EQ(bits(batch.nir[l]), bits(r.nir)) << trial << " lane " << l;
       ASSERT_EQ(bits(batch.emit_vis[l]), bits(r.emit_vis)) << trial << " lane " << l;
