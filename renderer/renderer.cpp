@@ -402,7 +402,7 @@ struct Renderer::Impl {
       const int l = lane_of[k];
       albedo[l] = nir ? sb.nir[k] : sb.vis[k];
       emit[l] = nir ? sb.emit_nir[k] : sb.emit_vis[k];
-      if (sb.image[k] >= 0 && texsys) {
+      if (texsys && sb.image[k] >= 0) {  // image textures only when the scene has any
         const scenes::PackedObject& obj = shading.objects[sb.object[k]];
         const auto& tri = desc.triangles[rh.hit.primID[l]];
         OIIO::TextureOpt opt;
@@ -800,9 +800,13 @@ void Renderer::render(int cam, const std::vector<SE3>& T_world_body, const SE3& 
               }
             }
             const float inv = 1.0f / spp;
-            for (int l = 0; l < 16; ++l) {
-              const int x = px0 + (l & 3), y = py0 + (l >> 2);
-              if (x < W && y < H) radiance->at(x, y) = acc[l] * inv;
+            float* out = radiance->data.data();
+            for (int r = 0; r < 4 && py0 + r < H; ++r) {
+              float* row = out + static_cast<size_t>(py0 + r) * W + px0;
+              const float v[4] = {acc[4 * r] * inv, acc[4 * r + 1] * inv, acc[4 * r + 2] * inv, acc[4 * r + 3] * inv};
+              if (px0 + 4 <= W) std::memcpy(row, v, sizeof v);
+              else
+                for (int c = 0; px0 + c < W; ++c) row[c] = v[c];
             }
             if (depth && !centre_only) {
               // Depth from the pixel-centre rays at the frame time (no shading needed).
