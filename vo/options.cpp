@@ -1,5 +1,6 @@
 #include "vo/options.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -20,7 +21,15 @@ std::string bound(const std::string& field, T value, const std::string& expected
 
 std::string PyramidOptions::check() const {
   if (levels < 1 || levels > 8) return bound("pyramid.levels", levels, "in [1, 8]");
+  if (min_coarsest_side < 1 || min_coarsest_side > 4096)
+    return bound("pyramid.min_coarsest_side", min_coarsest_side, "in [1, 4096]");
   return "";
+}
+
+int PyramidOptions::levels_for(int width, int height) const {
+  int n = 1;
+  for (int side = std::min(width, height) / 2; n < levels && side >= min_coarsest_side; side /= 2) ++n;
+  return n;
 }
 
 std::string SelectionOptions::check() const {
@@ -111,7 +120,9 @@ std::string VoOptions::check() const {
 void read_vo_options(ConfigReader& r, VoOptions* o) {
   {
     ConfigReader c = r.child("pyramid", "image pyramid");
-    c.read("levels", o->pyramid.levels, "pyramid levels (each halves the image)", 1, 8);
+    c.read("levels", o->pyramid.levels, "most pyramid levels (each halves the image)", 1, 8);
+    c.read("min_coarsest_side", o->pyramid.min_coarsest_side,
+           "fewer levels while the coarsest level's smaller side would be below this (pixels)", 1, 4096);
     c.finish();
   }
   {
@@ -212,6 +223,7 @@ VoOptions load_vo_options(const std::string& path, const std::vector<std::string
 YAML::Node vo_options_to_yaml(const VoOptions& o) {
   YAML::Node n;
   n["pyramid"]["levels"] = o.pyramid.levels;
+  n["pyramid"]["min_coarsest_side"] = o.pyramid.min_coarsest_side;
   auto& s = o.selection;
   n["selection"]["points_per_camera"] = s.points_per_camera;
   n["selection"]["scale_with_area"] = s.scale_with_area;

@@ -14,7 +14,12 @@ struct KeyDoc;
 namespace mcvo::vo {
 
 struct PyramidOptions {
-  int levels = 5;  // 640x480 -> 40x30 at the coarsest level
+  int levels = 5;               // at most this many levels: 640x480 -> 40x30
+  int min_coarsest_side = 30;   // fewer levels while the coarsest level's smaller side would be below
+  // Levels used for images of this size: at most `levels`, and the coarsest level keeps its
+  // smaller side >= min_coarsest_side (measured: 20x15 at 320x240 let the coarse solution drift
+  // by tens of centimetres along the forward axis).
+  int levels_for(int width, int height) const;
   std::string check() const;
 };
 
@@ -59,11 +64,11 @@ struct TrackerOptions {
 };
 
 struct KeyframeOptions {
-  double flow = 0.04;           // mean flow / image diagonal that alone triggers a keyframe
-  double rotation_free_flow = 0.02;  // mean flow without rotation / diagonal
+  double flow = 0.08;           // mean flow / image diagonal that alone triggers a keyframe
+  double rotation_free_flow = 0.04;  // mean flow without rotation / diagonal
   double brightness = 0.7;         // |log-gain change| that alone triggers a keyframe
   double max_interval_s = 0.5;     // a keyframe at least this often
-  double min_inlier_ratio = 0.7;   // inlier ratio below this triggers a keyframe
+  double min_inlier_ratio = 0.55;  // inlier ratio below this triggers a keyframe
   std::string check() const;
 };
 

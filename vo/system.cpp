@@ -44,6 +44,9 @@ VoSystem::VoSystem(const Rig& rig, const VoOptions& options) : rig_(rig), option
   if (!e.empty()) throw std::invalid_argument(e);
   const std::string r = rig.check();
   if (!r.empty()) throw std::invalid_argument(r);
+  pyramid_levels_ = options_.pyramid.levels;
+  for (const auto& c : rig_.cameras)
+    pyramid_levels_ = std::min(pyramid_levels_, options_.pyramid.levels_for(c.camera.width(), c.camera.height()));
   tracker_ = std::make_unique<Tracker>(rig_, options_.photometric, options_.tracker);
   mapper_ = std::make_unique<LocalMapper>(rig_, options_);
 }
@@ -174,7 +177,7 @@ FrameStatus VoSystem::process(const MultiFrame& frame) {
   FrameStatus st;
   st.t_ns = frame.t_ns;
   apply_mapper_updates();
-  FramePyramids pyr = build_frame_pyramids(frame, rig_, options_.pyramid.levels);
+  FramePyramids pyr = build_frame_pyramids(frame, rig_, pyramid_levels_);
 
   if (!reference_) {
     // (Re)initialise from stereo: a new segment starting where the last one ended.

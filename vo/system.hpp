@@ -93,6 +93,7 @@ class VoSystem {
   bool lost_ = false;
   int segment_ = -1;
   int resets_ = 0;
+  int pyramid_levels_ = 1;  // options.pyramid.levels_for the smallest camera of the rig
   int next_keyframe_id_ = 0;
   int next_point_id_ = 0;
   int64_t mapper_sequence_ = 0;

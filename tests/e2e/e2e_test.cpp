@@ -56,16 +56,13 @@ TEST_P(EndToEnd, RenderTrackScore) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Lighting, EndToEnd,
-                         // Measured at 6fbb7dd (320x240, 4 s, 80 frames, 24.5 m, every frame tracked),
-                         // the first commit whose VO repeats bit for bit: day ATE 0.570 m / end-point
-                         // 6.19 % (the tracker breaks down for about 10 frames at full speed near the
-                         // end, see docs/vo.md), nir 0.122 m / 0.92 %, unlit 0.111 m / 0.52 %. The VO
-                         // is sensitive to last-bit changes of its input (another libm or CPU could
-                         // make them): the same frames read back from disk gave day 0.53 m / 5.7 %,
-                         // nir 0.09 m / 0.60 %, unlit 0.59 m / 4.27 %. Thresholds are about twice
-                         // the worst of the two.
-                         ::testing::Values(E2eCase{"day", 0.95, 1.2, 12.0}, E2eCase{"nir", 0.95, 0.25, 2.0},
-                                           E2eCase{"unlit", 0.95, 1.2, 8.5}),
+                         // Measured at the commit that set them (320x240, 4 s, 80 frames, 24.5 m, every
+                         // frame tracked; the VO repeats bit for bit): day ATE 0.083 m / end-point
+                         // 0.95 % (26 keyframes), nir 0.104 m / 0.74 % (15), unlit 0.067 m / 0.40 % (17).
+                         // The same frames read back from disk (exposure times rounded to text) give
+                         // 0.089 / 0.90, 0.107 / 0.75, 0.068 / 0.40. Thresholds about twice the worst.
+                         ::testing::Values(E2eCase{"day", 0.95, 0.18, 2.0}, E2eCase{"nir", 0.95, 0.22, 1.6},
+                                           E2eCase{"unlit", 0.95, 0.15, 1.0}),
                          [](const auto& info) { return info.param.lighting; });
 
 }  // namespace
