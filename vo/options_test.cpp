@@ -52,3 +52,22 @@ TEST(Options, OutOfRangeValueIsInputError) {
 
 }  // namespace
 }  // namespace mcvo::vo
+
+namespace mcvo::vo {
+namespace {
+
+// The coarsest level keeps its smaller side >= min_coarsest_side (30): 640x480 -> 40x30 (5
+// levels), 320x240 -> 40x30 (4), KITTI 1241x376 -> 155x47 (4), and never more than `levels`.
+TEST(VoOptions, PyramidLevelsKeepTheCoarsestSide) {
+  PyramidOptions p;
+  EXPECT_EQ(p.levels_for(640, 480), 5);
+  EXPECT_EQ(p.levels_for(320, 240), 4);
+  EXPECT_EQ(p.levels_for(1241, 376), 4);
+  EXPECT_EQ(p.levels_for(2560, 1920), 5);
+  EXPECT_EQ(p.levels_for(50, 40), 1);
+  p.min_coarsest_side = 1;
+  EXPECT_EQ(p.levels_for(320, 240), 5);
+}
+
+}  // namespace
+}  // namespace mcvo::vo

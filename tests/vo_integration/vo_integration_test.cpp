@@ -71,12 +71,15 @@ Errors run(const std::string& lighting, bool active_illumination, double duratio
     e.t_m.push_back(d.translation().norm());
     e.r_deg.push_back(d.rotation_angle() * 180.0 / M_PI);
   }
+  std::printf("vo_integration %s: tracked %d of %d, %d keyframes, median keyframe->frame error %.4f m, %.4f deg\n",
+              lighting.c_str(), e.tracked, e.frames, e.keyframes, median(e.t_m), median(e.r_deg));
   return e;
 }
 
-// DISABLED: not met yet. Measured 09:30 UTC (commit of this file): day median 2.1 cm (goal 1 cm),
-// one frame lost of 30; nir median 0.49 m -- the tracker locks onto the lamp pattern that moves
-// with the rig and reports near-zero motion. Run with --gtest_also_run_disabled_tests.
+// DISABLED: not met yet. Measured at ff404b4 (4 pyramid levels, keyframes every ~2 frames):
+// day median 2.3 cm / 0.020 deg (goal 1 cm / 0.05 deg), 29 of 30 frames tracked; nir median
+// 1.0 m -- the tracker locks onto the lamp pattern that moves with the rig and reports near-zero
+// motion. Run with --gtest_also_run_disabled_tests (each test prints its figures).
 TEST(VoIntegration, DISABLED_DayRelativePoseWithGroundTruthDepth) {
   const Errors e = run("day", false);
   EXPECT_EQ(e.tracked, e.frames);
