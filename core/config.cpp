@@ -34,6 +34,29 @@ std::string range_text(double lo, double hi) {
 
 }  // namespace
 
+YAML::Node key_docs_to_yaml(const std::vector<KeyDoc>& docs) {
+  YAML::Node root(YAML::NodeType::Map);
+  for (const KeyDoc& d : docs) {
+    std::vector<std::string> parts;
+    for (size_t a = 0, b; a <= d.key.size(); a = b + 1) {
+      b = d.key.find('.', a);
+      if (b == std::string::npos) b = d.key.size();
+      parts.push_back(d.key.substr(a, b - a));
+    }
+    // Walk by value: yaml-cpp nodes are handles, assigning one to another would alias them.
+    std::vector<YAML::Node> chain{root};
+    for (size_t i = 0; i + 1 < parts.size(); ++i) {
+      YAML::Node next = chain.back()[parts[i]];
+      if (!next.IsMap()) next = YAML::Node(YAML::NodeType::Map);
+      chain.back()[parts[i]] = next;
+      chain.push_back(chain.back()[parts[i]]);
+    }
+    // Strings stay strings ("yes" is not a bool here); the rest is YAML text of its type.
+    chain.back()[parts.back()] = d.type == "string" ? YAML::Node(d.default_value) : YAML::Load(d.default_value);
+  }
+  return root;
+}
+
 std::string format_number(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   std::ostringstream s;

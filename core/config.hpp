@@ -76,6 +76,10 @@ class ConfigReader {
   std::vector<std::string> used_;
 };
 
+// The recorded values as a nested YAML map ("a.b" -> a: {b: value}). Reading an empty node into
+// a filled struct records that struct's values as the defaults, so one list of read() calls
+// validates, documents and writes a configuration (numbers to 10 significant digits).
+YAML::Node key_docs_to_yaml(const std::vector<KeyDoc>& docs);
 // A Markdown table of keys: | key | type | default | range | meaning |
 std::string markdown_key_table(const std::vector<KeyDoc>& docs);
 // Plain "key = value" lines of a resolved config (for `scenario check`).

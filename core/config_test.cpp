@@ -86,3 +86,27 @@ TEST(Config, DocsRecordEveryKeyWithDefaultAndRange) {
 
 }  // namespace
 }  // namespace mcvo
+
+namespace mcvo {
+namespace {
+
+TEST(Config, KeyDocsToYamlNestsKeysAndKeepsTypes) {
+  const std::vector<KeyDoc> docs = {{"a.b", "float", "1.5", "", ""},
+                                    {"a.c", "string", "yes", "", ""},
+                                    {"a.d.e", "int", "7", "", ""},
+                                    {"f", "list of float", "[1, 2]", "", ""},
+                                    {"g", "bool", "true", "", ""}};
+  const YAML::Node n = key_docs_to_yaml(docs);
+  EXPECT_EQ(n["a"]["b"].as<double>(), 1.5);
+  EXPECT_TRUE(n["a"]["c"].IsScalar());
+  EXPECT_EQ(n["a"]["c"].as<std::string>(), "yes");
+  EXPECT_EQ(n["a"]["d"]["e"].as<int>(), 7);
+  ASSERT_TRUE(n["f"].IsSequence());
+  EXPECT_EQ(n["f"].size(), 2u);
+  EXPECT_TRUE(n["g"].as<bool>());
+  EXPECT_EQ(n.size(), 3u);
+  EXPECT_EQ(n["a"].size(), 3u);
+}
+
+}  // namespace
+}  // namespace mcvo

@@ -221,60 +221,12 @@ VoOptions load_vo_options(const std::string& path, const std::vector<std::string
 }
 
 YAML::Node vo_options_to_yaml(const VoOptions& o) {
-  YAML::Node n;
-  n["pyramid"]["levels"] = o.pyramid.levels;
-  n["pyramid"]["min_coarsest_side"] = o.pyramid.min_coarsest_side;
-  auto& s = o.selection;
-  n["selection"]["points_per_camera"] = s.points_per_camera;
-  n["selection"]["scale_with_area"] = s.scale_with_area;
-  n["selection"]["block_size"] = s.block_size;
-  n["selection"]["gradient_margin"] = s.gradient_margin;
-  n["selection"]["coarse_factor"] = s.coarse_factor;
-  n["selection"]["selection_levels"] = s.selection_levels;
-  n["selection"]["border"] = s.border;
-  auto& p = o.photometric;
-  n["photometric"]["huber"] = p.huber;
-  n["photometric"]["gradient_c"] = p.gradient_c;
-  n["photometric"]["outlier_threshold"] = p.outlier_threshold;
-  n["photometric"]["use_exposure"] = p.use_exposure;
-  n["photometric"]["active_illumination"] = p.active_illumination;
-  auto& t = o.tracker;
-  n["tracker"]["iterations"] = t.iterations;
-  n["tracker"]["lambda_init"] = t.lambda_init;
-  n["tracker"]["affine_prior_a"] = t.affine_prior_a;
-  n["tracker"]["affine_prior_b"] = t.affine_prior_b;
-  n["tracker"]["max_affine_a"] = t.max_affine_a;
-  n["tracker"]["outlier_repeat_ratio"] = t.outlier_repeat_ratio;
-  n["tracker"]["min_inlier_ratio"] = t.min_inlier_ratio;
-  n["tracker"]["min_inliers"] = t.min_inliers;
-  n["tracker"]["max_translation_std_m"] = t.max_translation_std_m;
-  n["tracker"]["max_rotation_std_deg"] = t.max_rotation_std_deg;
-  n["tracker"]["rmse_factor"] = t.rmse_factor;
-  n["tracker"]["min_good_rmse"] = t.min_good_rmse;
-  n["tracker"]["rotation_hypothesis_deg"] = t.rotation_hypothesis_deg;
-  n["tracker"]["max_hypotheses"] = t.max_hypotheses;
-  n["tracker"]["coarse_screen_iterations"] = t.coarse_screen_iterations;
-  n["tracker"]["max_step_m"] = t.max_step_m;
-  auto& k = o.keyframes;
-  n["keyframes"]["flow"] = k.flow;
-  n["keyframes"]["rotation_free_flow"] = k.rotation_free_flow;
-  n["keyframes"]["brightness"] = k.brightness;
-  n["keyframes"]["max_interval_s"] = k.max_interval_s;
-  n["keyframes"]["min_inlier_ratio"] = k.min_inlier_ratio;
-  auto& d = o.depth;
-  n["depth"]["source"] = d.source;
-  n["depth"]["rho_min"] = d.rho_min;
-  n["depth"]["rho_max"] = d.rho_max;
-  n["depth"]["min_zncc"] = d.min_zncc;
-  n["depth"]["min_margin"] = d.min_margin;
-  n["depth"]["min_points"] = d.min_points;
-  auto& m = o.mapper;
-  n["mapper"]["enabled"] = m.enabled;
-  n["mapper"]["threaded"] = m.threaded;
-  n["mapper"]["window"] = m.window;
-  n["mapper"]["iterations"] = m.iterations;
-  n["mapper"]["max_points_per_camera"] = m.max_points_per_camera;
-  return n;
+  // The reader's own key list: reading nothing into a copy records every value as it stands.
+  VoOptions copy = o;
+  std::vector<KeyDoc> docs;
+  ConfigReader reader(YAML::Node(), "", "", &docs);
+  read_vo_options(reader, &copy);
+  return key_docs_to_yaml(docs);
 }
 
 }  // namespace mcvo::vo

@@ -71,3 +71,42 @@ TEST(VoOptions, PyramidLevelsKeepTheCoarsestSide) {
 
 }  // namespace
 }  // namespace mcvo::vo
+
+namespace mcvo::vo {
+namespace {
+
+// run.json's options come from the reader's own key list: every key the reader knows, and
+// reading them back gives the same options.
+TEST(VoOptions, YamlRoundTripCoversEveryKey) {
+  VoOptions o;
+  o.pyramid.levels = 4;
+  o.keyframes.flow = 0.123;
+  o.depth.source = "groundtruth";
+  o.tracker.iterations = {3, 4, 5, 6};
+  o.mapper.threaded = true;
+  const YAML::Node n = vo_options_to_yaml(o);
+  std::vector<KeyDoc> docs;
+  load_vo_options("", {}, &docs);
+  for (const KeyDoc& d : docs) {
+    const auto dot = d.key.find('.');
+    ASSERT_NE(dot, std::string::npos) << d.key;
+    EXPECT_TRUE(n[d.key.substr(0, dot)][d.key.substr(dot + 1)].IsDefined()) << d.key;
+  }
+  test::TempDir dir;
+  const auto path = dir.path() / "vo.yaml";
+  YAML::Emitter e;
+  e << n;
+  test::write_text(path, e.c_str());
+  const VoOptions back = load_vo_options(path.string(), {});
+  EXPECT_EQ(back.pyramid.levels, 4);
+  EXPECT_EQ(back.keyframes.flow, 0.123);
+  EXPECT_EQ(back.depth.source, "groundtruth");
+  EXPECT_EQ(back.tracker.iterations, o.tracker.iterations);
+  EXPECT_TRUE(back.mapper.threaded);
+  YAML::Emitter e2;
+  e2 << vo_options_to_yaml(back);
+  EXPECT_EQ(std::string(e.c_str()), std::string(e2.c_str()));
+}
+
+}  // namespace
+}  // namespace mcvo::vo
