@@ -406,6 +406,8 @@ struct Renderer::Impl {
         const scenes::PackedObject& obj = shading.objects[sb.object[k]];
         const auto& tri = desc.triangles[rh.hit.primID[l]];
         OIIO::TextureOpt opt;
+        // scale_m is one repeat: tile the image (OpenImageIO's default wrap is black outside [0, 1]).
+        opt.swrap = opt.twrap = OIIO::TextureOpt::WrapPeriodic;
         float w = sb.img_w[k];
         if (obj.has_uv) {
           // Mesh uv: scale the footprint by the uv density of this triangle.

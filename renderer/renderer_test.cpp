@@ -5,6 +5,9 @@
 
 #include <cmath>
 
+#include <OpenImageIO/imageio.h>
+
+#include "core/test_support.hpp"
 #include "scenes/city.hpp"
 
 namespace mcvo::renderer {
@@ -74,6 +77,47 @@ TEST(Renderer, LambertianPlaneUnderTheSun) {
     const double expected = 0.5 * 700.0 * std::sin(elevation * M_PI / 180) / M_PI;
     for (float v : L.data) ASSERT_NEAR(v, expected, 0.01 * expected) << "elevation " << elevation;
   }
+}
+
+// An image texture tiles the plane (planar mapping, scale_m = one repeat): a uniform white image
+// gives the Lambertian closed form everywhere, also outside the first repeat [0, 1) and at
+// negative coordinates (OpenImageIO's default wrap is black there).
+TEST(Renderer, ImageTextureRepeatsOverThePlane) {
+  test::TempDir dir;
+  const std::string path = (dir.path() / "white.png").string();
+  {
+    auto out = OIIO::ImageOutput::create(path);
+    ASSERT_TRUE(out);
+    const OIIO::ImageSpec spec(4, 4, 3, OIIO::TypeDesc::UINT8);
+    ASSERT_TRUE(out->open(path, spec));
+    const std::vector<unsigned char> px(4 * 4 * 3, 255);
+    ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT8, px.data()));
+    out->close();
+  }
+  SceneDesc s;
+  scenes::add_standard_materials(&s);
+  scenes::Material m;
+  m.name = "poster";
+  m.pattern = scenes::Pattern::kImage;
+  m.texture = path;
+  m.scale_m = 0.5f;
+  m.albedo_vis = m.albedo_nir = 0.5f;
+  scenes::Object o;
+  o.material = s.add_material(m);
+  const int id = s.add_object(o);
+  s.add_quad(Vec3(-50, -50, 0), Vec3(50, -50, 0), Vec3(50, 50, 0), Vec3(-50, 50, 0), id);
+  RenderSettings rs = dark_settings();
+  rs.lights.sun.elevation_deg = 60.0;
+  rs.lights.sun.irradiance_w_m2 = 700.0;
+  const Rig rig = one_camera(33, 25, 30, looking_down(Vec3(0.3, -0.2, 5)));  // sees about +-2.7 m
+  Renderer r(s, rig, Lighting::kDay, rs);
+  ImageF L;
+  r.render(0, {SE3()}, SE3(), &L);
+  const double expected = 0.5 * 700.0 * std::sin(60.0 * M_PI / 180) / M_PI;
+  for (int y = 0; y < L.height; ++y)
+    for (int x = 0; x < L.width; ++x)
+      ASSERT_NEAR(L.at(x, y), expected, 0.01 * expected) << "pixel " << x << ", " << y << " (ground "
+                                                           << ground_point(rig, x, y).transpose() << ")";
 }
 
 TEST(Renderer, PointLightFollowsInverseSquareAndCosineLaws) {
