@@ -11,6 +11,9 @@
 
 #include "renderer/stream.hpp"
 #include "sim/scenario.hpp"
+#include "vo/depth_init.hpp"
+#include "vo/pyramid.hpp"
+#include "vo/selection.hpp"
 #include "vo/system.hpp"
 
 namespace mcvo::vo {
@@ -95,6 +98,76 @@ TEST(VoIntegration, DISABLED_NirRelativePoseWithGroundTruthDepth) {
   EXPECT_LT(median(e.t_m), 0.01);
   EXPECT_LT(median(e.r_deg), 0.05);
 }
+
+
+// Stereo depth initialisation (the system's path: candidates, then the partner match) on rendered
+// city frames against the renderer's exact depth, every camera with a partner, a few frames of
+// the default drive. Share of accepted points within 5 % inverse-depth error, and the outlier rate
+// (accepted points off by more than 25 %), per lighting. Thresholds from the measured figures
+// (printed) with a margin.
+struct StereoFigures {
+  int candidates = 0, accepted = 0, within5 = 0, outliers = 0;
+};
+
+StereoFigures stereo_on_rendered(const std::string& lighting, bool active_illumination) {
+  const Scenario sc = load_scenario("", {"rig.preset=surround-2x2", "rig.width=320", "rig.height=240",
+                                         "duration_s=2", "dataset.write_depth=true", "lighting=" + lighting});
+  renderer::RenderedStream stream(sc);
+  VoOptions o;
+  o.photometric.active_illumination = active_illumination;
+  const Rig& rig = stream.rig();
+  const int levels = o.pyramid.levels_for(rig.cameras[0].camera.width(), rig.cameras[0].camera.height());
+  StereoFigures fig;
+  MultiFrame f;
+  for (int k = 0; stream.next(&f); ++k) {
+    if (k % 10 != 5) continue;  // frames 5, 15, ...: standstill to moving
+    const FramePyramids pyr = build_frame_pyramids(f, rig, levels);
+    for (int c = 0; c < rig.size(); ++c) {
+      const int j = rig.cameras[c].stereo_partner;
+      if (j < 0 || !f.cameras[c].depth_m) continue;
+      std::vector<Vec2> px;
+      for (const auto& cd : select_candidates(pyr.cams[c], o.selection)) px.push_back(cd.u);
+      const SE3 T_ph = rig.cameras[j].T_body_cam.inverse() * rig.cameras[c].T_body_cam;
+      const auto rho = stereo_depths(pyr.cams[c], rig.cameras[c].camera, pyr.cams[j], rig.cameras[j].camera, T_ph,
+                                     px, o.depth);
+      const auto truth = groundtruth_depths(*f.cameras[c].depth_m, rig.cameras[c].camera, px);
+      for (size_t i = 0; i < px.size(); ++i) {
+        if (!(truth[i] > 0)) continue;  // no single true depth (edge) or no surface
+        ++fig.candidates;
+        if (!(rho[i] > 0)) continue;
+        ++fig.accepted;
+        const double e = std::abs(rho[i] - truth[i]) / truth[i];
+        fig.within5 += e <= 0.05;
+        fig.outliers += e > 0.25;
+      }
+    }
+  }
+  std::printf("stereo %s: %d candidates with a true depth, %d accepted (%.1f %%), %.1f %% of them within 5 %% "
+              "inverse-depth error, %.1f %% outliers (> 25 %%)\n",
+              lighting.c_str(), fig.candidates, fig.accepted, 100.0 * fig.accepted / std::max(1, fig.candidates),
+              100.0 * fig.within5 / std::max(1, fig.accepted), 100.0 * fig.outliers / std::max(1, fig.accepted));
+  return fig;
+}
+
+class StereoOnRendered : public ::testing::TestWithParam<std::tuple<std::string, bool, double, double>> {};
+
+TEST_P(StereoOnRendered, InverseDepthAgainstGroundTruth) {
+  const auto& [lighting, active, min_within5, max_outliers] = GetParam();
+  const StereoFigures f = stereo_on_rendered(lighting, active);
+  ASSERT_GT(f.accepted, 100);
+  EXPECT_GE(static_cast<double>(f.within5) / f.accepted, min_within5);
+  EXPECT_LE(static_cast<double>(f.outliers) / f.accepted, max_outliers);
+}
+
+INSTANTIATE_TEST_SUITE_P(Lighting, StereoOnRendered,
+                         // Measured at the commit that added the test (4 frames x 4 cameras, 320x240):
+                         // day 74.6 % accepted, 84.9 % within 5 %, 2.4 % outliers; nir 46.6 %, 86.5 %,
+                         // 0.3 %; unlit 58.3 %, 78.1 %, 1.1 %. Thresholds: about 10 points below the
+                         // share within 5 %, about twice the outlier rate.
+                         ::testing::Values(std::make_tuple(std::string("day"), false, 0.75, 0.05),
+                                           std::make_tuple(std::string("nir"), true, 0.76, 0.02),
+                                           std::make_tuple(std::string("unlit"), false, 0.68, 0.025)),
+                         [](const auto& info) { return std::get<0>(info.param); });
 
 }  // namespace
 }  // namespace mcvo::vo
