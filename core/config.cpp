@@ -24,6 +24,37 @@ std::string join(const std::vector<std::string>& v, const std::string& sep) {
   return out;
 }
 
+// "a.b.c" -> {a, b, c}; an empty component is an InputError from `source`.
+std::vector<std::string> split_key_path(const std::string& key, const std::string& source) {
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  for (std::string p; std::getline(ss, p, '.');) {
+    if (p.empty()) throw InputError(source, 0, key, "empty component in key path");
+    parts.push_back(p);
+  }
+  return parts;
+}
+
+// root[a][b][c] = value, creating maps on the way; a non-map on the way is an InputError.
+void set_key_path(YAML::Node root, const std::vector<std::string>& parts, const YAML::Node& value,
+                  const std::string& key, const std::string& source) {
+  // Walk down by value (yaml-cpp nodes are handles: assign through them).
+  std::vector<YAML::Node> chain{root};
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node cur = chain.back();
+    if (cur.IsDefined() && !cur.IsNull() && !cur.IsMap())
+      throw InputError(source, 0, key, "'" + parts[i] + "' is not a map");
+    YAML::Node next = cur[parts[i]];
+    if (!next.IsDefined() || next.IsNull()) {
+      cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      next = cur[parts[i]];
+    }
+    if (!next.IsMap()) throw InputError(source, 0, key, "'" + parts[i] + "' is not a map");
+    chain.push_back(next);
+  }
+  chain.back()[parts.back()] = value;
+}
+
 std::string range_text(double lo, double hi) {
   const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
   if (!has_lo && !has_hi) return "";
@@ -36,24 +67,10 @@ std::string range_text(double lo, double hi) {
 
 YAML::Node key_docs_to_yaml(const std::vector<KeyDoc>& docs) {
   YAML::Node root(YAML::NodeType::Map);
-  for (const KeyDoc& d : docs) {
-    std::vector<std::string> parts;
-    for (size_t a = 0, b; a <= d.key.size(); a = b + 1) {
-      b = d.key.find('.', a);
-      if (b == std::string::npos) b = d.key.size();
-      parts.push_back(d.key.substr(a, b - a));
-    }
-    // Walk by value: yaml-cpp nodes are handles, assigning one to another would alias them.
-    std::vector<YAML::Node> chain{root};
-    for (size_t i = 0; i + 1 < parts.size(); ++i) {
-      YAML::Node next = chain.back()[parts[i]];
-      if (!next.IsMap()) next = YAML::Node(YAML::NodeType::Map);
-      chain.back()[parts[i]] = next;
-      chain.push_back(chain.back()[parts[i]]);
-    }
+  for (const KeyDoc& d : docs)
     // Strings stay strings ("yes" is not a bool here); the rest is YAML text of its type.
-    chain.back()[parts.back()] = d.type == "string" ? YAML::Node(d.default_value) : YAML::Load(d.default_value);
-  }
+    set_key_path(root, split_key_path(d.key, "key docs"),
+                 d.type == "string" ? YAML::Node(d.default_value) : YAML::Load(d.default_value), d.key, "key docs");
   return root;
 }
 
@@ -96,33 +113,14 @@ void apply_overrides(YAML::Node& root, const std::vector<std::string>& assignmen
     if (eq == std::string::npos || eq == 0)
       throw InputError("--set", 0, a, "expected key.path=value");
     const std::string key = a.substr(0, eq), text = a.substr(eq + 1);
-    std::vector<std::string> parts;
-    std::stringstream ss(key);
-    for (std::string p; std::getline(ss, p, '.');) {
-      if (p.empty()) throw InputError("--set", 0, key, "empty component in key path");
-      parts.push_back(p);
-    }
+    const std::vector<std::string> parts = split_key_path(key, "--set");
     YAML::Node value;
     try {
       value = YAML::Load(text);
     } catch (const YAML::ParserException& e) {
       throw InputError("--set", 0, key, "value is not valid YAML: " + e.msg);
     }
-    // Walk down, creating maps as needed (yaml-cpp nodes are handles: assign through them).
-    std::vector<YAML::Node> chain{root};
-    for (size_t i = 0; i + 1 < parts.size(); ++i) {
-      YAML::Node cur = chain.back();
-      if (cur.IsDefined() && !cur.IsNull() && !cur.IsMap())
-        throw InputError("--set", 0, key, "'" + parts[i] + "' is not a map");
-      YAML::Node next = cur[parts[i]];
-      if (!next.IsDefined() || next.IsNull()) {
-        cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
-        next = cur[parts[i]];
-      }
-      if (!next.IsMap()) throw InputError("--set", 0, key, "'" + parts[i] + "' is not a map");
-      chain.push_back(next);
-    }
-    chain.back()[parts.back()] = value;
+    set_key_path(root, parts, value, key, "--set");
   }
 }
 
