@@ -109,12 +109,11 @@ struct StereoFigures {
   int candidates = 0, accepted = 0, within5 = 0, outliers = 0;
 };
 
-StereoFigures stereo_on_rendered(const std::string& lighting, bool active_illumination) {
+StereoFigures stereo_on_rendered(const std::string& lighting) {
   const Scenario sc = load_scenario("", {"rig.preset=surround-2x2", "rig.width=320", "rig.height=240",
                                          "duration_s=2", "dataset.write_depth=true", "lighting=" + lighting});
   renderer::RenderedStream stream(sc);
-  VoOptions o;
-  o.photometric.active_illumination = active_illumination;
+  const VoOptions o;
   const Rig& rig = stream.rig();
   const int levels = o.pyramid.levels_for(rig.cameras[0].camera.width(), rig.cameras[0].camera.height());
   StereoFigures fig;
@@ -149,11 +148,11 @@ StereoFigures stereo_on_rendered(const std::string& lighting, bool active_illumi
   return fig;
 }
 
-class StereoOnRendered : public ::testing::TestWithParam<std::tuple<std::string, bool, double, double>> {};
+class StereoOnRendered : public ::testing::TestWithParam<std::tuple<std::string, double, double>> {};
 
 TEST_P(StereoOnRendered, InverseDepthAgainstGroundTruth) {
-  const auto& [lighting, active, min_within5, max_outliers] = GetParam();
-  const StereoFigures f = stereo_on_rendered(lighting, active);
+  const auto& [lighting, min_within5, max_outliers] = GetParam();
+  const StereoFigures f = stereo_on_rendered(lighting);
   ASSERT_GT(f.accepted, 100);
   EXPECT_GE(static_cast<double>(f.within5) / f.accepted, min_within5);
   EXPECT_LE(static_cast<double>(f.outliers) / f.accepted, max_outliers);
@@ -164,9 +163,9 @@ INSTANTIATE_TEST_SUITE_P(Lighting, StereoOnRendered,
                          // day 74.6 % accepted, 84.9 % within 5 %, 2.4 % outliers; nir 46.6 %, 86.5 %,
                          // 0.3 %; unlit 58.3 %, 78.1 %, 1.1 %. Thresholds: about 10 points below the
                          // share within 5 %, about twice the outlier rate.
-                         ::testing::Values(std::make_tuple(std::string("day"), false, 0.75, 0.05),
-                                           std::make_tuple(std::string("nir"), true, 0.76, 0.02),
-                                           std::make_tuple(std::string("unlit"), false, 0.68, 0.025)),
+                         ::testing::Values(std::make_tuple(std::string("day"), 0.75, 0.05),
+                                           std::make_tuple(std::string("nir"), 0.76, 0.02),
+                                           std::make_tuple(std::string("unlit"), 0.68, 0.025)),
                          [](const auto& info) { return std::get<0>(info.param); });
 
 }  // namespace
