@@ -23,7 +23,21 @@ std::string Rig::check() const {
       e = "stereo_partner " + std::to_string(c.stereo_partner) + " is not another camera of the rig";
     if (e.empty() && c.stereo_partner >= 0 && cameras[c.stereo_partner].stereo_partner != i)
       e = "stereo partners must name each other";
+    if (e.empty() && !(c.photometric.vignetting >= 0 && c.photometric.vignetting <= 1))
+      e = "photometric vignetting " + std::to_string(c.photometric.vignetting) + " is not in [0, 1]";
+    if (e.empty() && !(c.photometric.gamma >= 0.2 && c.photometric.gamma <= 5))
+      e = "photometric gamma " + std::to_string(c.photometric.gamma) + " is not in [0.2, 5]";
     if (!e.empty()) return "camera " + std::to_string(i) + " (" + c.name + "): " + e;
+  }
+  for (size_t k = 0; k < illuminators.size(); ++k) {
+    const Illuminator& l = illuminators[k];
+    std::string e;
+    if (!l.position_body.allFinite()) e = "position is not finite";
+    else if (!(std::abs(l.axis_body.norm() - 1.0) < 1e-6)) e = "axis is not a unit vector";
+    else if (!(l.intensity_w_sr >= 0) || !std::isfinite(l.intensity_w_sr)) e = "intensity must be finite and >= 0";
+    else if (!(l.cos_outer >= -1 && l.cos_inner <= 1 && (l.cos_outer <= -1 || l.cos_outer < l.cos_inner)))
+      e = "expected -1 <= cos_outer < cos_inner <= 1 (or both -1 for a point lamp)";
+    if (!e.empty()) return "illuminator " + std::to_string(k) + ": " + e;
   }
   return "";
 }
@@ -31,6 +45,7 @@ std::string Rig::check() const {
 Rig Rig::subset(const std::vector<int>& indices) const {
   Rig out;
   out.rate_hz = rate_hz;
+  out.illuminators = illuminators;  // the lamps stay on the body whichever cameras are used
   for (int idx : indices) {
     if (idx < 0 || idx >= size())
       throw std::invalid_argument("camera index " + std::to_string(idx) + " not in the rig of " +

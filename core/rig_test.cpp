@@ -84,6 +84,21 @@ TEST(Rig, BadOptionsAndRigsAreRefused) {
   Rig r = make_rig(RigOptions{});
   r.cameras[0].stereo_partner = 3;
   EXPECT_NE(r.check().find("partner"), std::string::npos);
+  r = make_rig(RigOptions{});
+  r.cameras[2].photometric.vignetting = 1.2;
+  EXPECT_NE(r.check().find("camera 2 (cam2): photometric vignetting"), std::string::npos) << r.check();
+  r.cameras[2].photometric = {0.5, 0.1};
+  EXPECT_NE(r.check().find("photometric gamma"), std::string::npos) << r.check();
+}
+
+// The natural fall-off: 1 on the axis, cos^4 at an angle, the share blends towards 1.
+TEST(Rig, VignettingFactorIsCos4OfTheBearing) {
+  EXPECT_DOUBLE_EQ(vignetting_factor(1.0, Vec3::UnitZ()), 1.0);
+  const Vec3 b(std::sin(0.6), 0, std::cos(0.6));
+  EXPECT_NEAR(vignetting_factor(1.0, b), std::pow(std::cos(0.6), 4), 1e-15);
+  EXPECT_NEAR(vignetting_factor(0.5, b), 0.5 + 0.5 * std::pow(std::cos(0.6), 4), 1e-15);
+  EXPECT_DOUBLE_EQ(vignetting_factor(0.0, b), 1.0);
+  EXPECT_NEAR(vignetting_factor(1.0, Vec3(1, 0, -0.2).normalized()), std::pow(0.05, 4), 1e-18);  // floored
 }
 
 TEST(Rig, SubsetRemapsPartners) {

@@ -40,12 +40,7 @@ struct LampF {
 };
 
 // Spot factor: 1 inside cos_in, smooth to 0 at cos_out; point lamps (cos_out <= -1) give 1.
-float cone_factor(float cos_a, float cos_in, float cos_out) {
-  if (cos_out <= -1.0f) return 1.0f;
-  if (cos_a >= cos_in) return 1.0f;
-  if (cos_a <= cos_out) return 0.0f;
-  return smoothstep01((cos_a - cos_out) / (cos_in - cos_out));
-}
+float cone_factor(float cos_a, float cos_in, float cos_out) { return spot_cone_factor(cos_a, cos_in, cos_out); }
 // Exact inverse square inside 80 % of the reach, smooth window to zero at the reach.
 float reach_window(float d, float reach) {
   if (d < 0.8f * reach) return 1.0f;
@@ -605,8 +600,7 @@ Renderer::Renderer(scenes::SceneDesc scene, const Rig& rig, Lighting lighting, c
         const bool ok = rc.camera.unproject(Vec2(x, y), &b);
         c.valid[i] = ok;
         c.bearings[i] = ok ? Vec3f(b.cast<float>()) : Vec3f(Vec3f::UnitZ());
-        const double cz = ok ? std::max(b.z(), 0.05) : 1.0;
-        c.vignette[i] = static_cast<float>((1.0 - s) + s * cz * cz * cz * cz);
+        c.vignette[i] = static_cast<float>(ok ? vignetting_factor(s, b) : 1.0);
       }
     c.pixel_angle = static_cast<float>(1.0 / rc.camera.intrinsics()[0]);
     c.ntx = (W + kTile - 1) / kTile;
@@ -692,6 +686,20 @@ void Renderer::execute(const std::function<void()>& fn) const { impl_->arena.exe
 const Rig& Renderer::rig() const { return impl_->rig; }
 Lighting Renderer::lighting() const { return impl_->lighting; }
 Band Renderer::band() const { return impl_->nir ? Band::kNir : Band::kVisible; }
+std::vector<Illuminator> Renderer::illuminators() const {
+  std::vector<Illuminator> out;
+  for (size_t k = 0; k < impl_->illum_pos_body.size(); ++k) {
+    Illuminator l;
+    l.position_body = impl_->illum_pos_body[k];
+    l.axis_body = impl_->illum_dir_body[k].normalized();
+    l.intensity_w_sr = impl_->illum_i;
+    l.cos_inner = impl_->illum_cos_in;
+    l.cos_outer = impl_->illum_cos_out;
+    out.push_back(l);
+  }
+  return out;
+}
+
 const std::vector<float>& Renderer::vignette(int cam) const { return impl_->cams.at(cam).vignette; }
 double Renderer::build_seconds() const { return impl_->build_s; }
 size_t Renderer::num_triangles() const { return impl_->desc.triangles.size(); }

@@ -64,6 +64,8 @@ class Renderer {
   double build_seconds() const;
   size_t num_triangles() const;
   size_t num_lamps() const;
+  // The rig's own lamps (nir: the illuminators; otherwise none), body frame, as calibration.
+  std::vector<Illuminator> illuminators() const;
   const RenderSettings& settings() const;
 
  private:

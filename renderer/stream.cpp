@@ -34,6 +34,9 @@ RenderedStream::RenderedStream(const Scenario& scenario, const StreamOptions& op
   Impl& I = *impl_;
   I.scenario = scenario;
   I.settings = read_render_settings(scenario);
+  // The cameras' photometric calibration is the sensor's response and vignetting: the rig the
+  // stream hands out (and a dataset writes) carries it, so the VO can undo both.
+  for (RigCamera& c : I.scenario.rig.cameras) c.photometric = {I.settings.sensor.vignetting, I.settings.sensor.gamma};
   if (options.threads >= 0) I.settings.render.threads = options.threads;
   I.depth = options.depth.value_or(scenario.write_depth);
   const Lighting lighting = parse_lighting(scenario.lighting, scenario.file);
@@ -52,6 +55,7 @@ RenderedStream::RenderedStream(const Scenario& scenario, const StreamOptions& op
                            "(" + std::to_string(centre.x()) + ", " + std::to_string(centre.y()) + ", " +
                            std::to_string(centre.z()) + ") lies inside a solid");
   }
+  I.scenario.rig.illuminators = I.renderer->illuminators();
   I.sensor = std::make_unique<Sensor>(I.settings.sensor, I.renderer->band());
   I.ae.assign(scenario.rig.size(), AutoExposure(I.settings.sensor));
   I.times = scenario.frame_times_ns();

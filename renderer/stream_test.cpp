@@ -35,6 +35,25 @@ TEST(RenderedStream, RendersEveryCameraWithExposureAndDepth) {
   EXPECT_EQ(n, stream.num_frames());
 }
 
+// The rig handed out carries the sensor's photometric calibration, so a VO (and a dataset
+// written from the stream) can undo what the sensor did.
+TEST(RenderedStream, RigCarriesTheSensorsPhotometricCalibration) {
+  RenderedStream stream(small({"sensor.vignetting=0.6", "sensor.gamma=1.8"}));
+  for (const RigCamera& c : stream.rig().cameras) {
+    EXPECT_EQ(c.photometric.vignetting, 0.6);
+    EXPECT_EQ(c.photometric.gamma, 1.8);
+  }
+  // The renderer's relative illumination is that calibration's V at every pixel.
+  const RigCamera& c = stream.rig().cameras[1];
+  const std::vector<float>& v = stream.renderer().vignette(1);
+  for (int y = 0; y < 72; y += 11)
+    for (int x = 0; x < 96; x += 13) {
+      Vec3 b;
+      ASSERT_TRUE(c.camera.unproject(Vec2(x, y), &b));
+      EXPECT_FLOAT_EQ(v[static_cast<size_t>(y) * 96 + x], static_cast<float>(vignetting_factor(0.6, b)));
+    }
+}
+
 TEST(RenderedStream, NightFramesRunIntoTheExposureLimits) {
   RenderedStream stream(small({"lighting=unlit"}));
   MultiFrame f;

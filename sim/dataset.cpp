@@ -62,7 +62,10 @@ std::string sensor_yaml(const RigCamera& rc, int index, double rate_hz) {
     << "distortion_coefficients: " << list(rc.camera.distortion()) << "\n\n"
     << "# mcvo extensions.\n"
     << "name: " << rc.name << "\n"
-    << "stereo_partner: " << rc.stereo_partner << "\n";
+    << "stereo_partner: " << rc.stereo_partner << "\n"
+    << "# Photometric calibration: I = 255 (g V L)^(1/gamma), V = (1 - s) + s cos^4(theta).\n"
+    << "vignetting_cos4: " << exact_number(rc.photometric.vignetting) << "\n"
+    << "response_gamma: " << exact_number(rc.photometric.gamma) << "\n";
   if (const auto* kb = std::get_if<KannalaBrandt>(&rc.camera.model()))
     s << "max_theta_rad: " << exact_number(kb->max_theta) << "\n";
   return s.str();
@@ -181,6 +184,17 @@ RigCamera read_sensor(const std::string& file, int index, double* rate_hz, bool*
   const std::string cerr = rc.camera.check();
   if (!cerr.empty()) throw InputError(file, key_line(y, "intrinsics"), "intrinsics", cerr);
   if (y["rate_hz"].IsDefined()) *rate_hz = y["rate_hz"].as<double>();
+  // Optional photometric calibration (mcvo's keys; absent in real EuRoC: linear, no fall-off).
+  const auto scalar_in = [&](const std::string& key, double lo, double hi, double def) {
+    if (!y[key].IsDefined()) return def;
+    double v = 0;
+    if (!y[key].IsScalar() || !YAML::convert<double>::decode(y[key], v) || !(v >= lo && v <= hi))
+      throw InputError(file, key_line(y, key), key,
+                       "expected a number in [" + exact_number(lo) + ", " + exact_number(hi) + "]");
+    return v;
+  };
+  rc.photometric.vignetting = scalar_in("vignetting_cos4", 0.0, 1.0, 0.0);
+  rc.photometric.gamma = scalar_in("response_gamma", 0.2, 5.0, 1.0);
   *has_partner = y["stereo_partner"].IsDefined();
   if (*has_partner) rc.stereo_partner = y["stereo_partner"].as<int>();
   return rc;

@@ -71,7 +71,8 @@ Trajectory write_test_dataset(const fs::path& dir, const Rig& rig, bool depth = 
 TEST(Dataset, WriteReadRoundTrip) {
   test::TempDir tmp("sim-ds");
   const fs::path dir = tmp.path() / "seq";
-  const Rig rig = test_rig();
+  Rig rig = test_rig();
+  rig.cameras[1].photometric = {0.75, 2.2};  // one calibrated camera; the others keep the identity
   const Trajectory gt = write_test_dataset(dir, rig);
   for (const char* f : {"mav0/cam0/data.csv", "mav0/cam2/sensor.yaml", "mav0/cam1/exposures.csv", "camchain.yaml",
                         "scenario.yaml", "groundtruth.tum", "mocap.tum", "mav0/state_groundtruth_estimate0/data.csv",
@@ -94,6 +95,8 @@ TEST(Dataset, WriteReadRoundTrip) {
     EXPECT_EQ(b.camera.width(), a.camera.width());
     EXPECT_LT((b.T_body_cam.matrix() - a.T_body_cam.matrix()).norm(), 1e-12) << i;
     EXPECT_EQ(b.stereo_partner, a.stereo_partner);
+    EXPECT_EQ(b.photometric.vignetting, a.photometric.vignetting) << i;
+    EXPECT_EQ(b.photometric.gamma, a.photometric.gamma) << i;
   }
   const auto& kb_in = std::get<KannalaBrandt>(rig.cameras[2].camera.model());
   const auto& kb_out = std::get<KannalaBrandt>(r->rig().cameras[2].camera.model());
@@ -168,6 +171,23 @@ TEST(Dataset, KilledWriterLeavesNoFinalDirectoryAndOldDatasetSurvives) {
     }
   }
   EXPECT_EQ(partial, 1);
+}
+
+TEST(Dataset, BadPhotometricCalibrationNamesFileLineAndKey) {
+  test::TempDir tmp("sim-ds");
+  const fs::path dir = tmp.path() / "seq";
+  write_test_dataset(dir, test_rig(), false);
+  const fs::path yaml = dir / "mav0/cam1/sensor.yaml";
+  const std::string text = test::read_text(yaml);
+  ASSERT_NE(text.find("vignetting_cos4: 0\n"), std::string::npos);
+  std::string bad = text;
+  bad.replace(bad.find("vignetting_cos4: 0\n"), 19, "vignetting_cos4: 1.5\n");
+  test::write_text(yaml, bad);
+  expect_input_error([&] { DatasetReader::open(dir.string()); }, {"cam1/sensor.yaml", "vignetting_cos4", "[0, 1]"});
+  bad = text;
+  bad.replace(bad.find("response_gamma: 1\n"), 18, "response_gamma: fast\n");
+  test::write_text(yaml, bad);
+  expect_input_error([&] { DatasetReader::open(dir.string()); }, {"cam1/sensor.yaml", "response_gamma", "[0.2, 5]"});
 }
 
 TEST(Dataset, MismatchedCamerasNameTheFile) {

@@ -28,5 +28,5 @@ if(MCVO_VO_MAPPING AND TARGET mcvo_vo_mapping)
 endif()
 
 mcvo_add_test(mcvo_vo_tests PREFIX vo.
-  SOURCES options_test.cpp selection_test.cpp tracker_test.cpp system_test.cpp
+  SOURCES options_test.cpp pyramid_test.cpp selection_test.cpp tracker_test.cpp system_test.cpp
   LIBS mcvo::vo)

@@ -82,6 +82,8 @@ void LocalMapper::run(const Job& job) {
     wk.affine.push_back({kf.affine[c].a, kf.affine[c].b});
     wk.images.push_back(kf.pyramids.cams[c].image[0]);
     wk.exposure_s.push_back(kf.pyramids.cams[c].exposure_s);
+    const cv::Mat* v = kf.pyramids.cams[c].vignetting_at(0);
+    wk.vignetting.push_back(v ? *v : cv::Mat());
   }
   s.keyframes.push_back(std::move(wk));
   for (int c = 0; c < rig_.size(); ++c)

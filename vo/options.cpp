@@ -144,6 +144,8 @@ void read_vo_options(ConfigReader& r, VoOptions* o) {
     c.read("gradient_c", p.gradient_c, "c of the gradient weight c^2/(c^2+|grad|^2)", 1e-9);
     c.read("outlier_threshold", p.outlier_threshold, "pattern RMS above which a point is an outlier", 1e-9);
     c.read("use_exposure", p.use_exposure, "use the exposure-time ratio when known");
+    c.read("calibration", p.calibration,
+           "use the cameras' photometric calibration (response, vignetting) where the rig has one");
     c.read("active_illumination", p.active_illumination,
            "scale host intensity by (d_host/d_target)^2 (lamps on the rig)");
     c.finish();

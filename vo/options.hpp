@@ -39,6 +39,7 @@ struct PhotometricOptions {
   double gradient_c = 50.0;           // w = c^2 / (c^2 + |grad|^2)
   double outlier_threshold = 20.0;    // a point whose pattern RMS exceeds this is an outlier
   bool use_exposure = true;           // exposure-time ratio when both exposures are known
+  bool calibration = true;            // use each camera's photometric calibration (response, vignetting)
   bool active_illumination = false;   // host intensity * (d_host / d_target)^2 (rig lamps)
   std::string check() const;
 };

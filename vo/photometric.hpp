@@ -32,4 +32,26 @@ inline bool sample_bilinear(const cv::Mat& image, double u, double v, float* val
   return true;
 }
 
+// Vignetting V at the pattern pixels around (u, v), from a per-level map (CV_32F; null: V = 1),
+// with the gradient of the bilinear interpolant at each. False if the map cannot be sampled.
+struct PatternVignetting {
+  std::array<double, kPatternSize> v{}, d_v_du{}, d_v_dv{};
+};
+inline bool sample_vignetting(const cv::Mat* map, double u, double v, PatternVignetting* out) {
+  if (!map) {
+    out->v.fill(1.0);
+    out->d_v_du.fill(0.0);
+    out->d_v_dv.fill(0.0);
+    return true;
+  }
+  for (int k = 0; k < kPatternSize; ++k) {
+    float c, du, dv;
+    if (!sample_bilinear(*map, u + kPattern[k][0], v + kPattern[k][1], &c, &du, &dv)) return false;
+    out->v[k] = c;
+    out->d_v_du[k] = du;
+    out->d_v_dv[k] = dv;
+  }
+  return true;
+}
+
 }  // namespace mcvo::vo

@@ -1,5 +1,6 @@
 #include "vo/pyramid.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "core/rig.hpp"
@@ -71,7 +72,43 @@ CameraPyramid build_pyramid(const Image8& image, const Camera& camera, int level
   return build_pyramid(to_float_mat(image), camera, levels, exposure_s);
 }
 
-FramePyramids build_frame_pyramids(const MultiFrame& frame, const Rig& rig, int levels) {
+PhotometricModel::PhotometricModel(const Rig& rig, int levels) {
+  for (const RigCamera& rc : rig.cameras) {
+    Cam c;
+    c.linear = rc.photometric.gamma == 1.0;
+    for (int v = 0; v < 256; ++v)
+      c.inverse_response[v] = static_cast<float>(255.0 * std::pow(v / 255.0, rc.photometric.gamma));
+    if (rc.photometric.vignetting > 0) {
+      const int w = rc.camera.width(), h = rc.camera.height();
+      cv::Mat v0(h, w, CV_32F, cv::Scalar(1.0f));
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          Vec3 b;
+          if (rc.camera.unproject(Vec2(x, y), &b))
+            v0.at<float>(y, x) = static_cast<float>(vignetting_factor(rc.photometric.vignetting, b));
+        }
+      // The same levels as the image pyramid (build_pyramid's halving), without the gradients.
+      auto maps = std::make_shared<std::vector<cv::Mat>>(build_pyramid(v0, rc.camera, levels).image);
+      c.vignetting = std::move(maps);
+    }
+    cams_.push_back(std::move(c));
+  }
+}
+
+cv::Mat PhotometricModel::linearise(int cam, const Image8& image) const {
+  if (cam >= static_cast<int>(cams_.size()) || cams_[cam].linear) return to_float_mat(image);
+  const Cam& c = cams_[cam];
+  cv::Mat m(image.height, image.width, CV_32F);
+  for (int y = 0; y < image.height; ++y) {
+    float* row = m.ptr<float>(y);
+    const uint8_t* src = image.data.data() + static_cast<size_t>(y) * image.width;
+    for (int x = 0; x < image.width; ++x) row[x] = c.inverse_response[src[x]];
+  }
+  return m;
+}
+
+FramePyramids build_frame_pyramids(const MultiFrame& frame, const Rig& rig, int levels,
+                                   const PhotometricModel* photometric) {
   if (static_cast<int>(frame.cameras.size()) != rig.size())
     throw std::invalid_argument("multi-frame has " + std::to_string(frame.cameras.size()) +
                                 " images for a rig of " + std::to_string(rig.size()));
@@ -85,7 +122,12 @@ FramePyramids build_frame_pyramids(const MultiFrame& frame, const Rig& rig, int 
                                   std::to_string(ci.image.width) + "x" + std::to_string(ci.image.height) +
                                   ", the rig says " + std::to_string(cam.width()) + "x" +
                                   std::to_string(cam.height()));
-    f.cams.push_back(build_pyramid(ci.image, cam, levels, ci.exposure_s));
+    if (photometric) {
+      f.cams.push_back(build_pyramid(photometric->linearise(i, ci.image), cam, levels, ci.exposure_s));
+      f.cams.back().vignetting = photometric->vignetting(i);
+    } else {
+      f.cams.push_back(build_pyramid(ci.image, cam, levels, ci.exposure_s));
+    }
   }
   return f;
 }

@@ -1,5 +1,7 @@
 #pragma once
 // Image pyramids with gradients, one per camera of a multi-frame.
+#include <array>
+#include <memory>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -17,6 +19,10 @@ struct CameraPyramid {
   std::vector<cv::Mat> grad_y;   // CV_32F
   std::vector<Camera> camera;    // Camera::scaled(l)
   double exposure_s = 0.0;       // 0 when unknown
+  std::shared_ptr<const std::vector<cv::Mat>> vignetting;  // V per level (CV_32F); null: V = 1
+  const cv::Mat* vignetting_at(int level) const {
+    return vignetting && level < static_cast<int>(vignetting->size()) ? &(*vignetting)[level] : nullptr;
+  }
   int levels() const { return static_cast<int>(image.size()); }
 };
 
@@ -33,6 +39,33 @@ struct FramePyramids {
   std::vector<CameraPyramid> cams;
 };
 
-FramePyramids build_frame_pyramids(const MultiFrame& frame, const Rig& rig, int levels);
+// The rig's photometric calibration as the VO uses it (DSO's model, I = G(g V(x) L)): the
+// inverse response G^-1 is applied to the images on the way into the pyramid (a lookup), while
+// the vignetting V stays a per-level map that the residuals apply as V(u_target) / V(u_host).
+// Dividing the images by V instead would amplify noise at the borders (x6.5 in the corners of a
+// 90-degree pinhole), and every threshold in intensity units would mean something else there.
+class PhotometricModel {
+ public:
+  PhotometricModel() = default;
+  PhotometricModel(const Rig& rig, int levels);
+  // The 8-bit image through G^-1 (0..255 stays 0..255), CV_32F.
+  cv::Mat linearise(int cam, const Image8& image) const;
+  // V per pixel at each level (CV_32F, 2x2 means like the images); null when V = 1.
+  std::shared_ptr<const std::vector<cv::Mat>> vignetting(int cam) const {
+    return cam < static_cast<int>(cams_.size()) ? cams_[cam].vignetting : nullptr;
+  }
+
+ private:
+  struct Cam {
+    bool linear = true;
+    std::array<float, 256> inverse_response{};
+    std::shared_ptr<const std::vector<cv::Mat>> vignetting;
+  };
+  std::vector<Cam> cams_;
+};
+
+// photometric: optional (nullptr: the raw 8-bit values, no vignetting maps).
+FramePyramids build_frame_pyramids(const MultiFrame& frame, const Rig& rig, int levels,
+                                   const PhotometricModel* photometric = nullptr);
 
 }  // namespace mcvo::vo

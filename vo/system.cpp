@@ -47,6 +47,7 @@ VoSystem::VoSystem(const Rig& rig, const VoOptions& options) : rig_(rig), option
   pyramid_levels_ = options_.pyramid.levels;
   for (const auto& c : rig_.cameras)
     pyramid_levels_ = std::min(pyramid_levels_, options_.pyramid.levels_for(c.camera.width(), c.camera.height()));
+  if (options_.photometric.calibration) photometric_ = PhotometricModel(rig_, pyramid_levels_);
   tracker_ = std::make_unique<Tracker>(rig_, options_.photometric, options_.tracker);
   mapper_ = std::make_unique<LocalMapper>(rig_, options_);
 }
@@ -85,8 +86,12 @@ void VoSystem::apply_mapper_updates() {
   if (p == up.poses.end()) return;
   reference_->T_world_body = p->second;
   const auto a = up.affine.find(reference_->id);
-  if (a != up.affine.end() && a->second.size() == reference_->affine.size()) reference_->affine = a->second;
   bool changed = false;
+  if (a != up.affine.end() && a->second.size() == reference_->affine.size()) {
+    for (size_t c = 0; c < a->second.size(); ++c)
+      changed = changed || a->second[c].b != reference_->affine[c].b;  // the host pattern holds I_h - b_h
+    reference_->affine = a->second;
+  }
   for (int c = 0; c < rig_.size(); ++c)
     for (size_t i = 0; i < reference_->points[c].size(); ++i) {
       const auto it = up.rho.find({reference_->id, c, static_cast<int>(i)});
@@ -152,7 +157,9 @@ bool VoSystem::make_keyframe(const MultiFrame& frame, FramePyramids pyr, const S
     mapper_->add_keyframe(*reference_);
     if (!options_.mapper.threaded) apply_mapper_updates();
   }
-  last_affine_rel_.assign(rig_.size(), Vec2::Zero());
+  // Tracking state against the new reference: no relative gain yet, the keyframe's own offset.
+  last_affine_.assign(rig_.size(), Vec2::Zero());
+  for (int c = 0; c < rig_.size(); ++c) last_affine_[c].y() = reference_->affine[c].b;
   st->is_keyframe = true;
   st->keyframe_id = reference_->id;
   return true;
@@ -177,7 +184,7 @@ FrameStatus VoSystem::process(const MultiFrame& frame) {
   FrameStatus st;
   st.t_ns = frame.t_ns;
   apply_mapper_updates();
-  FramePyramids pyr = build_frame_pyramids(frame, rig_, pyramid_levels_);
+  FramePyramids pyr = build_frame_pyramids(frame, rig_, pyramid_levels_, &photometric_);
 
   if (!reference_) {
     // (Re)initialise from stereo: a new segment starting where the last one ended.
@@ -217,7 +224,7 @@ FrameStatus VoSystem::process(const MultiFrame& frame) {
     auto state_for = [&](const SE3& T_last_next) {
       TrackState s;
       s.T_target_host = (T_wb_last * T_last_next).inverse() * ref.T_world_body;
-      s.affine = last_affine_rel_;
+      s.affine = last_affine_;
       return s;
     };
     // The first frame after a (re)initialisation has no good RMSE to compare with yet.
@@ -275,7 +282,7 @@ FrameStatus VoSystem::process(const MultiFrame& frame) {
       // last good one made a slow, normal RMSE rise after a keyframe flag every later frame bad
       // and screen all hypotheses each frame (measured 38 of 40 frames, 5-10x the tracking cost).
       last_good_rmse_ = res.rmse;
-      last_affine_rel_ = res.state.affine;
+      last_affine_ = res.state.affine;
       recent_.push_back({frame.t_ns, st.T_world_body});
       if (recent_.size() > 2) recent_.erase(recent_.begin());
       // Keyframe decision: mean flow, rotation-free flow, brightness change, time, inliers.
@@ -289,14 +296,12 @@ FrameStatus VoSystem::process(const MultiFrame& frame) {
       const bool need = score > 1.0 || ns_to_s(frame.t_ns - ref.t_ns) >= ko.max_interval_s ||
                         res.inlier_points < ko.min_inlier_ratio * tracker_->reference_points();
       if (need) {
-        // The new keyframe's absolute affine from the reference's and the relative estimate.
+        // The new keyframe's absolute affine: the reference's a plus the relative estimate, and
+        // the frame's own offset b.
         std::vector<AffineAB> aff(rig_.size());
         for (int c = 0; c < rig_.size(); ++c) {
-          const double th = ref.pyramids.cams[c].exposure_s, tt = pyr.cams[c].exposure_s;
-          const double ratio = (options_.photometric.use_exposure && th > 0 && tt > 0) ? tt / th : 1.0;
-          const double g = ratio * std::exp(res.state.affine[c].x());
           aff[c].a = ref.affine[c].a + res.state.affine[c].x();
-          aff[c].b = res.state.affine[c].y() + g * ref.affine[c].b;
+          aff[c].b = res.state.affine[c].y();
         }
         FrameStatus tmp;
         if (!make_keyframe(frame, std::move(pyr), st.T_world_body, aff, &tmp)) {

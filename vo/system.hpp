@@ -88,12 +88,13 @@ class VoSystem {
   std::vector<std::vector<Vec2>> last_uv_;
   // Motion model (current segment only).
   std::vector<std::pair<int64_t, SE3>> recent_;  // last two tracked poses
-  std::vector<Vec2> last_affine_rel_;            // relative to the reference
+  std::vector<Vec2> last_affine_;            // (a relative to the reference, b) per camera
   double last_good_rmse_ = 0;
   bool lost_ = false;
   int segment_ = -1;
   int resets_ = 0;
   int pyramid_levels_ = 1;  // options.pyramid.levels_for the smallest camera of the rig
+  PhotometricModel photometric_;  // the rig's photometric calibration (identity if none)
   int next_keyframe_id_ = 0;
   int next_point_id_ = 0;
   int64_t mapper_sequence_ = 0;

@@ -133,7 +133,9 @@ std::vector<FrameStatus> drive_with_mapper(bool threaded, int frames) {
   MultiFrame f;
   while (stream.next(&f)) vo.process(f);
   vo.finish();
-  if (vo.mapper_optimizer_available()) EXPECT_GT(vo.mapper_runs(), 0);
+  if (vo.mapper_optimizer_available()) {
+    EXPECT_GT(vo.mapper_runs(), 0);
+  }
   return vo.statuses();
 }
 

@@ -26,7 +26,7 @@ double exposure_ratio(double t_target, double t_host, bool use) {
 
 bool evaluate_point(const RefPoint& p, const SE3& T_cam_body_target, const SE3& T_target_host,
                     const SE3& T_body_cam_host, const Camera& cam, const cv::Mat& image,
-                    double exposure_ratio, const Vec2& affine, bool active_illumination,
+                    const cv::Mat* vignetting, double exposure_ratio, const Vec2& affine, bool active_illumination,
                     PointResidual* out, bool jacobians) {
   const Vec3 Pb = T_body_cam_host.rotation() * p.bearing + T_body_cam_host.translation() * p.rho;
   const Mat3 R_th = T_target_host.rotation();
@@ -45,6 +45,8 @@ bool evaluate_point(const RefPoint& p, const SE3& T_cam_body_target, const SE3& 
     s = 1.0 / n2;
     d_s_d_X = -2.0 * X.transpose() / (n2 * n2);
   }
+  PatternVignetting vt;
+  if (!sample_vignetting(vignetting, uv.x(), uv.y(), &vt)) return false;
   const double gain = exposure_ratio * std::exp(affine.x());
   Eigen::Matrix<double, 3, 6> d_X_d_pose;
   Eigen::Matrix<double, 2, 6> d_uv_d_pose;
@@ -58,12 +60,15 @@ bool evaluate_point(const RefPoint& p, const SE3& T_cam_body_target, const SE3& 
   for (int k = 0; k < kPatternSize; ++k) {
     float v, gx, gy;
     if (!sample_bilinear(image, uv.x() + kPattern[k][0], uv.y() + kPattern[k][1], &v, &gx, &gy)) return false;
-    const double host = p.host[k];
+    const double host = p.host[k] * vt.v[k];  // the host radiance as the target's pixel sees it
     out->r[k] = v - (gain * s * host + affine.y());
     out->grad_sq[k] = static_cast<double>(gx) * gx + static_cast<double>(gy) * gy;
     if (jacobians) {
       out->d_r_d_pose.row(k) = gx * d_uv_d_pose.row(0) + gy * d_uv_d_pose.row(1);
       if (active_illumination) out->d_r_d_pose.row(k) -= gain * host * d_s_d_pose;
+      if (vignetting)
+        out->d_r_d_pose.row(k) -=
+            (gain * s * p.host[k]) * (vt.d_v_du[k] * d_uv_d_pose.row(0) + vt.d_v_dv[k] * d_uv_d_pose.row(1));
       out->d_r_d_affine(k, 0) = -gain * s * host;
       out->d_r_d_affine(k, 1) = -1.0;
     }
@@ -92,6 +97,7 @@ void Tracker::set_reference(const Keyframe& kf) {
   for (int c = 0; c < ncam; ++c) {
     const CameraPyramid& pyr = kf.pyramids.cams[c];
     host_exposure_[c] = pyr.exposure_s;
+    const double b_host = c < static_cast<int>(kf.affine.size()) ? kf.affine[c].b : 0.0;
     for (int l = 0; l < nlev; ++l) {
       const double scale = 1.0 / static_cast<double>(1 << l);
       const cv::Mat& im = pyr.image[l];
@@ -112,11 +118,12 @@ void Tracker::set_reference(const Keyframe& kf) {
           if (t) continue;
           t = 1;
         }
-        bool ok = true;
+        PatternVignetting vh;
+        bool ok = sample_vignetting(pyr.vignetting_at(l), rp.u.x(), rp.u.y(), &vh);
         for (int k = 0; k < kPatternSize && ok; ++k) {
           float v;
           ok = sample_bilinear(im, rp.u.x() + kPattern[k][0], rp.u.y() + kPattern[k][1], &v);
-          rp.host[k] = v;
+          rp.host[k] = static_cast<float>((v - b_host) / vh.v[k]);
         }
         if (ok) levels_[l][c].push_back(rp);
       }
@@ -165,7 +172,8 @@ void Tracker::evaluate(int level, const FramePyramids& target, const TrackState&
     Eigen::Matrix<double, 8, 8> Hc = Eigen::Matrix<double, 8, 8>::Zero();
     Eigen::Matrix<double, 8, 1> bc = Eigen::Matrix<double, 8, 1>::Zero();
     for (const RefPoint& p : levels_[level][c]) {
-      if (!evaluate_point(p, T_cam_body_[c], s.T_target_host, T_bc, cam, im, ratio, s.affine[c],
+      if (!evaluate_point(p, T_cam_body_[c], s.T_target_host, T_bc, cam, im, tp.vignetting_at(level), ratio,
+                          s.affine[c],
                           photo_.active_illumination, &pr, build))
         continue;
       ++acc->points;
@@ -363,7 +371,7 @@ std::vector<std::vector<bool>> Tracker::outliers(const FramePyramids& target, co
       if (static_cast<int>(out[c].size()) <= p.index) out[c].resize(p.index + 1, false);
       if (uv && static_cast<int>((*uv)[c].size()) <= p.index) (*uv)[c].resize(p.index + 1, nan);
       if (!evaluate_point(p, T_cam_body_[c], s.T_target_host, rig_.cameras[c].T_body_cam, tp.camera[0],
-                          tp.image[0], ratio, s.affine[c], photo_.active_illumination, &pr, false)) {
+                          tp.image[0], tp.vignetting_at(0), ratio, s.affine[c], photo_.active_illumination, &pr, false)) {
         out[c][p.index] = true;
         continue;
       }

@@ -4,10 +4,13 @@
 // (left perturbation, T' = exp(delta) T) and one relative affine (a, b) per camera:
 //
 //   X   = R_cb (R_th (R_bc f + t_bc rho) + t_th rho) + t_cb rho     (homogeneous in rho)
-//   r_k = I_t[pi(X) + o_k] - (g * e^a * s(X) * I_h[u + o_k] + b)
+//   r_k = I_t[pi(X) + o_k] - (b_t + g * e^a * s(X) * V_t[pi(X) + o_k] * (I_h[u + o_k] - b_h) / V_h[u + o_k])
 //
+// (the window optimizer's model: (I_t - b_t) / V_t = g e^(a_t - a_h) s (I_h - b_h) / V_h), with
+// a = a_t - a_h relative to the host and b_t the target's own offset (b_h is the keyframe's),
 // with g the exposure ratio t_target / t_host (1 when unknown), s = 1/|X|^2 with
-// active illumination (= (d_host/d_target)^2) and 1 otherwise.
+// active illumination (= (d_host/d_target)^2) and 1 otherwise, V the cameras' vignetting
+// (1 when not calibrated).
 #include <array>
 #include <string>
 #include <vector>
@@ -25,7 +28,7 @@ struct RefPoint {
   Vec3 bearing;                 // unit bearing in the host camera
   double rho = 0;               // inverse distance
   Vec2 u;                       // pixel at this level
-  std::array<float, 8> host{};  // host intensities over the pattern at this level
+  std::array<float, 8> host{};  // (I_h - b_h) / V_h over the pattern at this level
   int index = -1;               // index into the keyframe camera's points
 };
 
@@ -40,12 +43,12 @@ struct PointResidual {
 };
 bool evaluate_point(const RefPoint& p, const SE3& T_cam_body_target, const SE3& T_target_host,
                     const SE3& T_body_cam_host, const Camera& target_camera, const cv::Mat& target_image,
-                    double exposure_ratio, const Vec2& affine, bool active_illumination,
+                    const cv::Mat* target_vignetting, double exposure_ratio, const Vec2& affine, bool active_illumination,
                     PointResidual* out, bool jacobians = true);
 
 struct TrackState {
   SE3 T_target_host;            // body(target) <- body(host keyframe)
-  std::vector<Vec2> affine;     // (a, b) per camera, target relative to host
+  std::vector<Vec2> affine;     // (a_t - a_h, b_t) per camera
 };
 
 struct TrackResult {

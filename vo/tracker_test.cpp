@@ -55,8 +55,13 @@ Keyframe make_keyframe(const Rig& rig, const MultiFrame& f, const VoOptions& o) 
 // Analytic Jacobians of the pattern residual against central differences, for the left
 // perturbation of T_target_host and for (a, b), pinhole and fisheye, with and without the
 // active-illumination factor.
-void check_jacobians(const std::string& model, bool active_illumination) {
-  const Rig rig = test_rig("surround-1x2", 160, 120, model);
+void check_jacobians(const std::string& model, bool active_illumination, bool vignetting = false) {
+  Rig rig = test_rig("surround-1x2", 160, 120, model);
+  for (auto& c : rig.cameras) c.photometric.vignetting = vignetting ? 1.0 : 0.0;
+  const PhotometricModel photometric(rig, 1);
+  const auto vmaps = photometric.vignetting(0);
+  const cv::Mat* vmap = vmaps ? &(*vmaps)[0] : nullptr;
+  ASSERT_EQ(vmap != nullptr, vignetting);
   const SyntheticScene scene = make_box_scene(3);
   const SE3 T_w_h(so3_exp(Vec3(0.01, -0.02, 0.1)), Vec3(-5, 0.3, 0));
   const SE3 T_th = SE3::exp((Vec6() << -0.3, 0.05, 0.02, 0.01, -0.01, 0.02).finished());
@@ -82,7 +87,7 @@ void check_jacobians(const std::string& model, bool active_illumination) {
       p.host[k] = v;
     }
     PointResidual r0;
-    if (!evaluate_point(p, T_cb, T_th, rig.cameras[cam].T_body_cam, camera, pt.cams[cam].image[0], 1.3, affine,
+    if (!evaluate_point(p, T_cb, T_th, rig.cameras[cam].T_body_cam, camera, pt.cams[cam].image[0], vmap, 1.3, affine,
                         active_illumination, &r0))
       continue;
     // Central differences are only meaningful away from the kinks of bilinear interpolation.
@@ -96,9 +101,9 @@ void check_jacobians(const std::string& model, bool active_illumination) {
       e[d] = h;
       PointResidual rp, rm;
       ok = evaluate_point(p, T_cb, SE3::exp(e) * T_th, rig.cameras[cam].T_body_cam, camera, pt.cams[cam].image[0],
-                          1.3, affine, active_illumination, &rp, false) &&
+                          vmap, 1.3, affine, active_illumination, &rp, false) &&
            evaluate_point(p, T_cb, SE3::exp(-e) * T_th, rig.cameras[cam].T_body_cam, camera, pt.cams[cam].image[0],
-                          1.3, affine, active_illumination, &rm, false);
+                          vmap, 1.3, affine, active_illumination, &rm, false);
       for (int k = 0; k < 8 && ok; ++k) num_pose(k, d) = (rp.r[k] - rm.r[k]) / (2 * h);
     }
     if (!ok) continue;
@@ -107,9 +112,9 @@ void check_jacobians(const std::string& model, bool active_illumination) {
       Vec2 e = Vec2::Zero();
       e[d] = 1e-4;
       PointResidual rp, rm;
-      ASSERT_TRUE(evaluate_point(p, T_cb, T_th, rig.cameras[cam].T_body_cam, camera, pt.cams[cam].image[0], 1.3,
+      ASSERT_TRUE(evaluate_point(p, T_cb, T_th, rig.cameras[cam].T_body_cam, camera, pt.cams[cam].image[0], vmap, 1.3,
                                  affine + e, active_illumination, &rp, false));
-      ASSERT_TRUE(evaluate_point(p, T_cb, T_th, rig.cameras[cam].T_body_cam, camera, pt.cams[cam].image[0], 1.3,
+      ASSERT_TRUE(evaluate_point(p, T_cb, T_th, rig.cameras[cam].T_body_cam, camera, pt.cams[cam].image[0], vmap, 1.3,
                                  affine - e, active_illumination, &rm, false));
       for (int k = 0; k < 8; ++k) num_aff(k, d) = (rp.r[k] - rm.r[k]) / 2e-4;
     }
@@ -125,6 +130,8 @@ void check_jacobians(const std::string& model, bool active_illumination) {
 TEST(Tracker, JacobiansMatchCentralDifferencesPinhole) { check_jacobians("pinhole", false); }
 TEST(Tracker, JacobiansMatchCentralDifferencesFisheye) { check_jacobians("kannala-brandt", false); }
 TEST(Tracker, JacobiansMatchCentralDifferencesActiveIllumination) { check_jacobians("pinhole", true); }
+TEST(Tracker, JacobiansMatchCentralDifferencesVignetting) { check_jacobians("pinhole", true, true); }
+TEST(Tracker, JacobiansMatchCentralDifferencesFisheyeVignetting) { check_jacobians("kannala-brandt", false, true); }
 
 struct PoseError {
   double t_m, r_deg;

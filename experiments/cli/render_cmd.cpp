@@ -85,7 +85,7 @@ void run_render(const RenderArgs& a) {
   so.threads = a.threads;
   // Everything is validated (keys, files, cameras inside walls) before the first frame.
   renderer::RenderedStream stream(sc, so);
-  DatasetWriter writer(a.out, sc.rig, sc.resolved_yaml);
+  DatasetWriter writer(a.out, stream.rig(), sc.resolved_yaml);  // with the photometric calibration
   std::cerr << "render: " << stream.num_frames() << " frames x " << sc.rig.size() << " cameras, lighting "
             << sc.lighting << ", " << stream.renderer().num_triangles() << " triangles, "
             << stream.renderer().num_lamps() << " lamps, scene built in " << stream.renderer().build_seconds()

@@ -79,11 +79,10 @@ Errors run(const std::string& lighting, bool active_illumination, double duratio
   return e;
 }
 
-// DISABLED: not met yet. Measured at ff404b4 (4 pyramid levels, keyframes every ~2 frames):
-// day median 2.3 cm / 0.020 deg (goal 1 cm / 0.05 deg), 29 of 30 frames tracked; nir median
-// 1.0 m -- the tracker locks onto the lamp pattern that moves with the rig and reports near-zero
-// motion. Run with --gtest_also_run_disabled_tests (each test prints its figures).
-TEST(VoIntegration, DISABLED_DayRelativePoseWithGroundTruthDepth) {
+// Measured with the photometric calibration (vignetting in the residual): day median 5.7 mm /
+// 0.008 deg, 30 of 30 frames tracked (2.3 cm / 0.020 deg and 29 of 30 before, when the natural
+// cos^4 fall-off of the 90-degree cameras was left to the affine brightness parameters).
+TEST(VoIntegration, DayRelativePoseWithGroundTruthDepth) {
   const Errors e = run("day", false);
   EXPECT_EQ(e.tracked, e.frames);
   ASSERT_GE(e.t_m.size(), 5u);
@@ -91,6 +90,9 @@ TEST(VoIntegration, DISABLED_DayRelativePoseWithGroundTruthDepth) {
   EXPECT_LT(median(e.r_deg), 0.05);
 }
 
+// DISABLED: not met yet. nir median 0.99 m: the coarse levels lock onto the pool of light that
+// moves with the rig (the residual models the inverse square from the camera centre, not the
+// lamps' positions, cones and the surface cosine). Run with --gtest_also_run_disabled_tests.
 TEST(VoIntegration, DISABLED_NirRelativePoseWithGroundTruthDepth) {
   const Errors e = run("nir", true);
   EXPECT_EQ(e.tracked, e.frames);

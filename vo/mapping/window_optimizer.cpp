@@ -33,9 +33,12 @@ std::string WindowOptions::check() const {
 // ---------------------------------------------------------------------------------------------
 // Photometric term
 
-bool PhotometricTerm::init(const cv::Mat& host_image, const Camera& host_camera, const Vec2& uv,
-                           double c) {
+bool PhotometricTerm::init(const cv::Mat& host_image, const cv::Mat* host_vignetting, const Camera& host_camera,
+                           const Vec2& uv, double c) {
   if (!host_camera.unproject(uv, &bearing)) return false;
+  PatternVignetting vh;
+  if (!sample_vignetting(host_vignetting, uv.x(), uv.y(), &vh)) return false;
+  for (int k = 0; k < kPatternSize; ++k) host_inverse_vignetting[k] = 1.0 / vh.v[k];
   for (int k = 0; k < kPatternSize; ++k) {
     float v, du, dv;
     if (!sample_bilinear(host_image, uv.x() + kPattern[k][0], uv.y() + kPattern[k][1], &v, &du, &dv))
@@ -63,23 +66,27 @@ bool PhotometricTerm::evaluate(const Vec3& X, const double* ab_h, const double* 
     g = 1.0 / n2;
     d_g_d_X = -2.0 * X.transpose() / (n2 * n2);
   }
+  // Vignetting: (I_t - b_t) / V_t = s g (I_h - b_h) / V_h.
+  PatternVignetting vt;
+  if (!sample_vignetting(target_vignetting, uv.x(), uv.y(), &vt)) return false;
   for (int k = 0; k < kPatternSize; ++k) {
     float v, du, dv;
     if (!sample_bilinear(*target_image, uv.x() + kPattern[k][0], uv.y() + kPattern[k][1], &v, &du, &dv))
       return false;
     const double w = sqrt_weight[k];
-    const double h = host_intensity[k] - ab_h[1];
+    const double radiance = (host_intensity[k] - ab_h[1]) * host_inverse_vignetting[k];
+    const double h = radiance * vt.v[k];
     residuals[k] = w * ((v - ab_t[1]) - s * g * h);
     if (d_r_d_X) {
-      const Eigen::RowVector3d row =
-          w * (Eigen::RowVector2d(du, dv) * d_uv_d_X - s * h * d_g_d_X);
+      const Eigen::RowVector2d d_r_d_uv(du - s * g * radiance * vt.d_v_du[k], dv - s * g * radiance * vt.d_v_dv[k]);
+      const Eigen::RowVector3d row = w * (d_r_d_uv * d_uv_d_X - s * h * d_g_d_X);
       d_r_d_X[3 * k] = row(0);
       d_r_d_X[3 * k + 1] = row(1);
       d_r_d_X[3 * k + 2] = row(2);
     }
     if (d_r_d_ab_host) {
       d_r_d_ab_host[2 * k] = w * s * g * h;
-      d_r_d_ab_host[2 * k + 1] = w * s * g;
+      d_r_d_ab_host[2 * k + 1] = w * s * g * host_inverse_vignetting[k] * vt.v[k];
     }
     if (d_r_d_ab_target) {
       d_r_d_ab_target[2 * k] = -w * s * g * h;
@@ -255,6 +262,10 @@ double exposure_ratio(const WindowKeyframe& host, int hc, const WindowKeyframe& 
   return th > 0 && tt > 0 ? tt / th : 1.0;
 }
 
+const cv::Mat* vignetting_of(const WindowKeyframe& kf, int cam) {
+  return cam < static_cast<int>(kf.vignetting.size()) && !kf.vignetting[cam].empty() ? &kf.vignetting[cam] : nullptr;
+}
+
 // One residual of one point: which keyframe-camera it targets, and its cost function.
 struct PointResidual {
   int target_kf = 0, target_cam = 0;
@@ -273,7 +284,7 @@ std::vector<PointResidual> build_point_residuals(const Rig& rig, const WindowOpt
   base.active_illumination = o.active_illumination;
   const Camera& host_cam = rig.cameras[i].camera;
   if (!host_cam.in_image(uv, o.image_margin)) return out;
-  if (!base.init(kfs[h].images[i], host_cam, uv, o.gradient_c)) return out;
+  if (!base.init(kfs[h].images[i], vignetting_of(kfs[h], i), host_cam, uv, o.gradient_c)) return out;
   if (!(rho > 0) || !std::isfinite(rho)) return out;
   const SE3 T_wh = pose_from_params(st.pose(h));
   for (size_t t = 0; t < kfs.size(); ++t) {
@@ -284,6 +295,7 @@ std::vector<PointResidual> build_point_residuals(const Rig& rig, const WindowOpt
       if (kfs[t].images[j].empty()) continue;
       PhotometricTerm term = base;
       term.target_image = &kfs[t].images[j];
+      term.target_vignetting = vignetting_of(kfs[t], j);
       term.target_camera = &rig.cameras[j].camera;
       term.exposure_ratio = exposure_ratio(kfs[h], i, kfs[t], j, o.use_exposure);
       std::unique_ptr<ceres::CostFunction> cost;

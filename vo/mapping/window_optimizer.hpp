@@ -30,6 +30,7 @@ struct WindowKeyframe {
   std::vector<AffineBrightness> affine;  // one per rig camera
   std::vector<cv::Mat> images;           // CV_32F level 0 per rig camera, intensities 0..255
   std::vector<double> exposure_s;        // per camera; empty or <= 0: unknown (ratio 1)
+  std::vector<cv::Mat> vignetting;       // per camera V at level 0 (CV_32F); missing or empty: V = 1
 };
 
 struct WindowPoint {
@@ -90,14 +91,18 @@ struct PhotometricTerm {
   Vec3 bearing{0, 0, 1};                   // unit bearing of the host pixel
   std::array<double, kPatternSize> host_intensity{};  // I_h[u + o_k]
   std::array<double, kPatternSize> sqrt_weight{};     // sqrt(c^2 / (c^2 + |grad I_h|^2))
+  std::array<double, kPatternSize> host_inverse_vignetting{1, 1, 1, 1, 1, 1, 1, 1};  // 1 / V_h[u + o_k]
   const cv::Mat* target_image = nullptr;   // CV_32F
+  const cv::Mat* target_vignetting = nullptr;  // V of the target camera (CV_32F); null: V = 1
   const Camera* target_camera = nullptr;
   double exposure_ratio = 1.0;             // t_t / t_h
   bool active_illumination = false;
   double margin = 0.0;                     // projection margin during evaluation
 
-  // Fills the term from the host image; false if the pattern leaves the host image.
-  bool init(const cv::Mat& host_image, const Camera& host_camera, const Vec2& uv, double c);
+  // Fills the term from the host image (and its vignetting map, null: V = 1); false if the
+  // pattern leaves the host image.
+  bool init(const cv::Mat& host_image, const cv::Mat* host_vignetting, const Camera& host_camera, const Vec2& uv,
+            double c);
   // X = R_th f + t_th rho in target camera coordinates. Residuals and, if non-null,
   // d r / d X (8x3 row-major), d r / d (a_h, b_h), d r / d (a_t, b_t) (8x2 row-major).
   // False if X does not project inside the target image (with margin).

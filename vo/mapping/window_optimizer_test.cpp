@@ -167,10 +167,22 @@ TEST(WindowOptimizer, OptionsCheckNamesField) {
   EXPECT_THROW(WindowOptimizer(stereo_rig(), o), std::invalid_argument);
 }
 
-class JacobianTest : public ::testing::TestWithParam<bool> {};
+// V per pixel of the natural cos^4 fall-off (share 1) of a camera.
+cv::Mat cos4_vignetting(const Camera& cam) {
+  cv::Mat v(cam.height(), cam.width(), CV_32F, cv::Scalar(1.0f));
+  for (int y = 0; y < cam.height(); ++y)
+    for (int x = 0; x < cam.width(); ++x) {
+      Vec3 b;
+      if (cam.unproject(Vec2(x, y), &b)) v.at<float>(y, x) = static_cast<float>(vignetting_factor(1.0, b));
+    }
+  return v;
+}
+
+// (active illumination, vignetting)
+class JacobianTest : public ::testing::TestWithParam<std::tuple<bool, bool>> {};
 
 TEST_P(JacobianTest, TemporalAndStereoBlocksMatchCentralDifferences) {
-  const bool active = GetParam();
+  const auto [active, vignetting] = GetParam();
   const SyntheticWindow w = make_window(2);
   const WindowPoint& p = w.points[w.points.size() / 3];  // a kf-0 point of camera 0
   ASSERT_EQ(p.host_keyframe_id, 100);
@@ -178,10 +190,18 @@ TEST_P(JacobianTest, TemporalAndStereoBlocksMatchCentralDifferences) {
   PhotometricTerm term;
   term.active_illumination = active;
   term.margin = 3;
-  ASSERT_TRUE(term.init(w.keyframes[0].images[p.host_camera], rig.cameras[p.host_camera].camera, p.uv, 50));
+  std::vector<cv::Mat> v;
+  for (const auto& c : rig.cameras) v.push_back(vignetting ? cos4_vignetting(c.camera) : cv::Mat());
+  const auto map = [&](int c) { return vignetting ? &v[c] : nullptr; };
+  ASSERT_TRUE(term.init(w.keyframes[0].images[p.host_camera], map(p.host_camera), rig.cameras[p.host_camera].camera,
+                        p.uv, 50));
+  if (vignetting) {
+    ASSERT_GT(term.host_inverse_vignetting[0], 1.0);  // the map is in use (V < 1 off the axis)
+  }
   term.exposure_ratio = 1.3;
   // Temporal: host kf 0 cam i -> target kf 1 cam 1, at slightly wrong states.
   term.target_image = &w.keyframes[1].images[1];
+  term.target_vignetting = map(1);
   term.target_camera = &rig.cameras[1].camera;
   TemporalCost temporal(term, rig.cameras[p.host_camera].T_body_cam, rig.cameras[1].T_body_cam);
   Vec6 dh, dt;
@@ -194,13 +214,18 @@ TEST_P(JacobianTest, TemporalAndStereoBlocksMatchCentralDifferences) {
   // Static stereo: same keyframe, other camera.
   const int j = 1 - p.host_camera;
   term.target_image = &w.keyframes[0].images[j];
+  term.target_vignetting = map(j);
   term.target_camera = &rig.cameras[j].camera;
   StereoCost stereo(term, rig.cameras[j].T_body_cam.inverse() * rig.cameras[p.host_camera].T_body_cam);
   expect_jacobians_match(stereo, {{0.05, 3.0}, {-0.1, -2.0}, {p.rho * 0.98}}, 2e-3);
 }
 
-INSTANTIATE_TEST_SUITE_P(Illumination, JacobianTest, ::testing::Values(false, true),
-                         [](const auto& info) { return info.param ? "ActiveLamp" : "Passive"; });
+INSTANTIATE_TEST_SUITE_P(Illumination, JacobianTest,
+                         ::testing::Combine(::testing::Values(false, true), ::testing::Values(false, true)),
+                         [](const auto& info) {
+                           return std::string(std::get<0>(info.param) ? "ActiveLamp" : "Passive") +
+                                  (std::get<1>(info.param) ? "Vignetted" : "");
+                         });
 
 struct PoseErrors {
   double max_translation_m = 0, max_rotation_deg = 0;
@@ -235,8 +260,23 @@ void perturb(std::vector<WindowKeyframe>& kfs, std::vector<WindowPoint>& pts, ui
   for (WindowPoint& p : pts) p.rho *= 1.0 + 0.05 * n(rng);
 }
 
-TEST(WindowOptimizer, ConvergesBackToGroundTruth) {
+// The images of a window as a camera with the natural cos^4 fall-off takes them, with the map.
+void vignette(SyntheticWindow* w) {
+  for (WindowKeyframe& kf : w->keyframes) {
+    kf.vignetting.clear();
+    for (int c = 0; c < w->rig.size(); ++c) {
+      const cv::Mat v = cos4_vignetting(w->rig.cameras[c].camera);
+      kf.images[c] = kf.images[c].mul(v);
+      kf.vignetting.push_back(v);
+    }
+  }
+}
+
+class ConvergenceTest : public ::testing::TestWithParam<bool> {};
+
+TEST_P(ConvergenceTest, ConvergesBackToGroundTruth) {
   SyntheticWindow w = make_window(4);
+  if (GetParam()) vignette(&w);
   std::vector<WindowKeyframe> kfs = w.keyframes;
   std::vector<WindowPoint> pts = w.points;
   perturb(kfs, pts, 5);
@@ -260,6 +300,9 @@ TEST(WindowOptimizer, ConvergesBackToGroundTruth) {
   EXPECT_LT(median_rho_error(w.points, pts), 0.01);
   EXPECT_LT(s.new_outliers, static_cast<int>(pts.size() / 50));
 }
+
+INSTANTIATE_TEST_SUITE_P(Images, ConvergenceTest, ::testing::Values(false, true),
+                         [](const auto& info) { return info.param ? "Vignetted" : "Flat"; });
 
 TEST(WindowOptimizer, BudgetIsSharedByHostKeyframes) {
   SyntheticWindow w = make_window(3);
