@@ -133,4 +133,30 @@ std::vector<double> groundtruth_depths(const ImageF& depth, const Camera& cam, c
   return out;
 }
 
+std::vector<Vec3> groundtruth_normals(const ImageF& depth, const Camera& cam, const std::vector<Vec2>& pixels) {
+  std::vector<Vec3> out(pixels.size(), Vec3::Zero());
+  // The surface point seen at pixel (x, y): z-depth times the bearing scaled to z = 1.
+  const auto point = [&](int x, int y, Vec3* p) {
+    if (x < 0 || y < 0 || x >= depth.width || y >= depth.height) return false;
+    const double z = depth.at(x, y);
+    Vec3 f;
+    if (!(z > 0) || !std::isfinite(z) || !cam.unproject(Vec2(x, y), &f) || !(f.z() > 1e-9)) return false;
+    *p = f * (z / f.z());
+    return true;
+  };
+  for (size_t i = 0; i < pixels.size(); ++i) {
+    const int x = static_cast<int>(std::lround(pixels[i].x())), y = static_cast<int>(std::lround(pixels[i].y()));
+    Vec3 c, l, r, u, d;
+    if (!point(x, y, &c) || !point(x - 2, y, &l) || !point(x + 2, y, &r) || !point(x, y - 2, &u) ||
+        !point(x, y + 2, &d))
+      continue;
+    Vec3 n = (r - l).cross(d - u);
+    if (!(n.norm() > 1e-12)) continue;
+    n.normalize();
+    if (n.dot(c) > 0) n = -n;
+    out[i] = n;
+  }
+  return out;
+}
+
 }  // namespace mcvo::vo

@@ -27,6 +27,10 @@ std::vector<double> epipolar_search(const cv::Mat& host, const Camera& host_came
 // within the pattern's 5x5 support (more than 5 % per pixel step).
 std::vector<double> groundtruth_depths(const ImageF& depth_m, const Camera& camera,
                                        const std::vector<Vec2>& pixels);
+// Ground-truth surface normals (camera frame, unit, facing the camera) from the same z-depth
+// image: the cross product of the back-projected central differences 2 pixels either side;
+// zero where any of them has no valid depth.
+std::vector<Vec3> groundtruth_normals(const ImageF& depth_m, const Camera& camera, const std::vector<Vec2>& pixels);
 
 // True when the mapper's plane_sweep is linked in.
 bool have_plane_sweep();

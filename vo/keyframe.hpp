@@ -20,6 +20,7 @@ struct MapPoint {
   Vec2 u = Vec2::Zero();      // level-0 pixel in the host camera
   Vec3 bearing = Vec3::UnitZ();
   double rho = 0.0;           // inverse distance (1/m); 0 = unknown
+  Vec3 normal = Vec3::Zero(); // surface normal in the host camera (unit, towards the camera); 0 = unknown
   int selection_level = 0;
   bool active = false;        // has a depth and takes part in tracking
   bool outlier = false;       // marked by the last tracking (for overlays)

@@ -31,6 +31,7 @@ LocalMapper::LocalMapper(const Rig& rig, const VoOptions& options)
   wo.max_points_per_camera = options.mapper.max_points_per_camera;
   wo.use_exposure = options.photometric.use_exposure;
   wo.active_illumination = options.photometric.active_illumination;
+  wo.white_level = options.photometric.white_level;
   if (options.mapper.enabled) state_->optimizer = std::make_unique<WindowOptimizer>(rig, wo);
 #endif
   if (options_.mapper.threaded) thread_ = std::thread([this] { worker(); });

@@ -23,12 +23,15 @@ std::string PyramidOptions::check() const {
   if (levels < 1 || levels > 8) return bound("pyramid.levels", levels, "in [1, 8]");
   if (min_coarsest_side < 1 || min_coarsest_side > 4096)
     return bound("pyramid.min_coarsest_side", min_coarsest_side, "in [1, 4096]");
+  if (min_coarsest_side_lit < 1 || min_coarsest_side_lit > 4096)
+    return bound("pyramid.min_coarsest_side_lit", min_coarsest_side_lit, "in [1, 4096]");
   return "";
 }
 
-int PyramidOptions::levels_for(int width, int height) const {
+int PyramidOptions::levels_for(int width, int height, bool active_illumination) const {
+  const int min_side = active_illumination ? min_coarsest_side_lit : min_coarsest_side;
   int n = 1;
-  for (int side = std::min(width, height) / 2; n < levels && side >= min_coarsest_side; side /= 2) ++n;
+  for (int side = std::min(width, height) / 2; n < levels && side >= min_side; side /= 2) ++n;
   return n;
 }
 
@@ -123,6 +126,8 @@ void read_vo_options(ConfigReader& r, VoOptions* o) {
     c.read("levels", o->pyramid.levels, "most pyramid levels (each halves the image)", 1, 8);
     c.read("min_coarsest_side", o->pyramid.min_coarsest_side,
            "fewer levels while the coarsest level's smaller side would be below this (pixels)", 1, 4096);
+    c.read("min_coarsest_side_lit", o->pyramid.min_coarsest_side_lit,
+           "the same with photometric.active_illumination (the rig's light pool dominates coarse levels)", 1, 4096);
     c.finish();
   }
   {
@@ -135,6 +140,8 @@ void read_vo_options(ConfigReader& r, VoOptions* o) {
     c.read("coarse_factor", s.coarse_factor, "threshold factor per coarser selection level", 1e-6, 1);
     c.read("selection_levels", s.selection_levels, "selection levels (weaker gradients in larger cells)", 1, 4);
     c.read("border", s.border, "free image border (px)", 2, 64);
+    c.read("max_intensity", s.max_intensity,
+           "no candidates whose 5x5 support has a value above this (clipped by the sensor)", 1, 1e9);
     c.finish();
   }
   {
@@ -144,6 +151,7 @@ void read_vo_options(ConfigReader& r, VoOptions* o) {
     c.read("gradient_c", p.gradient_c, "c of the gradient weight c^2/(c^2+|grad|^2)", 1e-9);
     c.read("outlier_threshold", p.outlier_threshold, "pattern RMS above which a point is an outlier", 1e-9);
     c.read("use_exposure", p.use_exposure, "use the exposure-time ratio when known");
+    c.read("white_level", p.white_level, "intensity at which predictions are clipped, as the sensor clips", 1, 1e9);
     c.read("calibration", p.calibration,
            "use the cameras' photometric calibration (response, vignetting) where the rig has one");
     c.read("active_illumination", p.active_illumination,
@@ -167,6 +175,9 @@ void read_vo_options(ConfigReader& r, VoOptions* o) {
     c.read("min_good_rmse", t.min_good_rmse, "floor of the last good RMSE", 1e-9);
     c.read("rotation_hypothesis_deg", t.rotation_hypothesis_deg, "small-rotation hypothesis angle", 1e-9, 30);
     c.read("max_hypotheses", t.max_hypotheses, "motion hypotheses tried after the first fails", 1, 100);
+    c.read("start_speeds_mps", t.start_speeds_mps,
+           "forward speeds (body x) tried as hypotheses while no velocity is known (first frame after init)", 0, 20,
+           -100, 100);
     c.read("coarse_screen_iterations", t.coarse_screen_iterations, "LM iterations per hypothesis on the coarsest level", 0, 50);
     c.read("max_step_m", t.max_step_m, "translation away from the initial guess (prediction) beyond which tracking diverged", 1e-9);
     c.finish();

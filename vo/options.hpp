@@ -16,10 +16,14 @@ namespace mcvo::vo {
 struct PyramidOptions {
   int levels = 5;               // at most this many levels: 640x480 -> 40x30
   int min_coarsest_side = 30;   // fewer levels while the coarsest level's smaller side would be below
+  int min_coarsest_side_lit = 60;  // the same under active illumination (the rig's light pool
+                                   // moves with the rig and dominates coarse images)
   // Levels used for images of this size: at most `levels`, and the coarsest level keeps its
   // smaller side >= min_coarsest_side (measured: 20x15 at 320x240 let the coarse solution drift
-  // by tens of centimetres along the forward axis).
-  int levels_for(int width, int height) const;
+  // by tens of centimetres along the forward axis), or >= min_coarsest_side_lit with active
+  // illumination (measured: 40x30 under the NIR lamps pulled one-frame steps short by 0.3 m
+  // from the true pose; 80x60 kept them within 1 cm).
+  int levels_for(int width, int height, bool active_illumination = false) const;
   std::string check() const;
 };
 
@@ -31,6 +35,8 @@ struct SelectionOptions {
   double coarse_factor = 0.75;    // threshold factor per coarser selection level
   int selection_levels = 3;       // cells at levels 0..n-1 take points from weaker gradients
   int border = 4;                 // pixels kept free at the image border
+  double max_intensity = 254.0;   // no candidates whose pattern support (5x5) has a value above this:
+                                  // the sensor clipped there, so the value says nothing of the scene
   std::string check() const;
 };
 
@@ -39,6 +45,7 @@ struct PhotometricOptions {
   double gradient_c = 50.0;           // w = c^2 / (c^2 + |grad|^2)
   double outlier_threshold = 20.0;    // a point whose pattern RMS exceeds this is an outlier
   bool use_exposure = true;           // exposure-time ratio when both exposures are known
+  double white_level = 255.0;         // predicted intensities are clipped here, as the sensor clips
   bool calibration = true;            // use each camera's photometric calibration (response, vignetting)
   bool active_illumination = false;   // host intensity * (d_host / d_target)^2 (rig lamps)
   std::string check() const;
@@ -59,6 +66,10 @@ struct TrackerOptions {
   double min_good_rmse = 3.0;          // floor of the last good RMSE used above
   double rotation_hypothesis_deg = 1.0;
   int max_hypotheses = 30;             // constant/double/half/zero + small rotations
+  // Forward speeds (body x, m/s) tried as motion hypotheses when no velocity is known yet (the
+  // first frame after a (re)initialisation): the rig may start at speed, and zero motion can be
+  // a deep local minimum (measured under NIR: the light pool that moves with the rig).
+  std::vector<double> start_speeds_mps = {-5, 2.5, 5, 10, 15, 20, 30};
   int coarse_screen_iterations = 3;    // LM iterations per hypothesis on the coarsest level
   double max_step_m = 3.0;             // moving this far from the prediction is divergence
   std::string check() const;

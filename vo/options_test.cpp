@@ -65,6 +65,8 @@ TEST(VoOptions, PyramidLevelsKeepTheCoarsestSide) {
   EXPECT_EQ(p.levels_for(1241, 376), 4);
   EXPECT_EQ(p.levels_for(2560, 1920), 5);
   EXPECT_EQ(p.levels_for(50, 40), 1);
+  EXPECT_EQ(p.levels_for(320, 240, true), 3);  // lit by the rig: the coarsest stays 80x60
+  EXPECT_EQ(p.levels_for(640, 480, true), 4);
   p.min_coarsest_side = 1;
   EXPECT_EQ(p.levels_for(320, 240), 5);
 }

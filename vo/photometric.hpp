@@ -2,8 +2,13 @@
 // Shared photometric primitives of the tracker and the window optimizer.
 #include <array>
 #include <cmath>
+#include <vector>
 
+#include <Eigen/Core>
 #include <opencv2/core.hpp>
+
+#include "core/rig.hpp"
+#include "core/se3.hpp"
 
 namespace mcvo::vo {
 
@@ -52,6 +57,56 @@ inline bool sample_vignetting(const cv::Mat* map, double u, double v, PatternVig
     out->d_v_dv[k] = dv;
   }
   return true;
+}
+
+// The rig's lamps seen from one camera (positions and axes in that camera's frame).
+struct CameraLamp {
+  Vec3 position = Vec3::Zero(), axis = Vec3::UnitZ();
+  double intensity = 1.0, cos_inner = -1.0, cos_outer = -1.0;
+};
+inline std::vector<CameraLamp> lamps_in_camera(const std::vector<Illuminator>& lamps, const SE3& T_cam_body) {
+  std::vector<CameraLamp> out;
+  for (const Illuminator& l : lamps)
+    out.push_back({T_cam_body * l.position_body, T_cam_body.rotation() * l.axis_body, l.intensity_w_sr, l.cos_inner,
+                   l.cos_outer});
+  return out;
+}
+
+// Irradiance of the rig's lamps at a surface point P with unit normal n (camera frame; the
+// renderer's model without shadows): E = sum_k I_k cone_k(-a_k . u_k) max(0, n . u_k) / d_k^2,
+// u_k = (L_k - P) / d_k. n = 0 (normal unknown) takes every cosine as 1. The radiance a camera
+// sees is albedo / pi * E, so the ratio E_target / E_host carries a point's brightness from the
+// host keyframe to the target frame. Derivatives by P and n if asked.
+inline double lamp_irradiance(const std::vector<CameraLamp>& lamps, const Vec3& P, const Vec3& n,
+                              Eigen::RowVector3d* d_E_d_P = nullptr, Eigen::RowVector3d* d_E_d_n = nullptr) {
+  const bool known_normal = n.squaredNorm() > 0;
+  double E = 0;
+  if (d_E_d_P) d_E_d_P->setZero();
+  if (d_E_d_n) d_E_d_n->setZero();
+  for (const CameraLamp& l : lamps) {
+    const Vec3 v = l.position - P;
+    const double d2 = v.squaredNorm();
+    if (!(d2 > 1e-12)) continue;
+    const double d = std::sqrt(d2);
+    const Vec3 u = v / d;
+    const double m = known_normal ? n.dot(u) : 1.0;
+    if (m <= 0) continue;  // the lamp is behind the surface
+    double dc = 0;
+    const double c = spot_cone_factor(-l.axis.dot(u), l.cos_inner, l.cos_outer, &dc);
+    if (c <= 0 && dc == 0) continue;
+    const double Ek = l.intensity * c * m / d2;
+    E += Ek;
+    if (d_E_d_P) {
+      // du/dP = -(I - u u^T) / d; d(1/d^2)/dP = 2 u^T / d^3.
+      const Mat3 d_u_d_P = -(Mat3::Identity() - u * u.transpose()) / d;
+      Eigen::RowVector3d g = (l.intensity * m / d2 * dc) * (-l.axis.transpose() * d_u_d_P);
+      if (known_normal) g += (l.intensity * c / d2) * (n.transpose() * d_u_d_P);
+      g += (2.0 * Ek / d) * u.transpose();
+      *d_E_d_P += g;
+    }
+    if (d_E_d_n && known_normal) *d_E_d_n += (l.intensity * c / d2) * u.transpose();
+  }
+  return E;
 }
 
 }  // namespace mcvo::vo

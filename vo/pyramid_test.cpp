@@ -79,5 +79,35 @@ TEST(Photometric, VignettingMapsFollowTheBearingsAndThePyramid) {
   EXPECT_DOUBLE_EQ(pv.v[1], v);
 }
 
+// The lamps' irradiance: inverse square and cosine law on the axis, zero behind the surface,
+// and derivatives by P and n equal to central differences (in the cone's edge too).
+TEST(Photometric, LampIrradianceAndItsDerivatives) {
+  const std::vector<CameraLamp> one = {{Vec3::Zero(), Vec3::UnitZ(), 50.0, std::cos(0.3), std::cos(0.8)}};
+  EXPECT_NEAR(lamp_irradiance(one, Vec3(0, 0, 5), Vec3(0, 0, -1)), 50.0 / 25.0, 1e-12);
+  EXPECT_NEAR(lamp_irradiance(one, Vec3(0, 0, 5), Vec3(0, std::sin(0.5), -std::cos(0.5))), 2.0 * std::cos(0.5), 1e-12);
+  EXPECT_EQ(lamp_irradiance(one, Vec3(0, 0, 5), Vec3(0, 0, 1)), 0.0);  // lit from behind
+  EXPECT_EQ(lamp_irradiance(one, Vec3(5, 0, 1), Vec3(-1, 0, 0)), 0.0);  // outside the cone
+  EXPECT_NEAR(lamp_irradiance(one, Vec3(0, 0, 5), Vec3::Zero()), 2.0, 1e-12);  // unknown normal: cosine 1
+  const std::vector<CameraLamp> lamps = {{Vec3(0.1, 0.2, 0), Vec3(0.2, 0, 1).normalized(), 50.0, std::cos(0.3),
+                                          std::cos(0.8)},
+                                         {Vec3(-0.3, 0, 0.1), Vec3::UnitX(), 20.0, -1, -1}};
+  for (const Vec3& P : {Vec3(1.5, 0.4, 4.0), Vec3(2.8, -0.5, 4.0), Vec3(-1.0, 1.0, 6.0)})
+    for (const Vec3& n : {Vec3(-0.2, -0.1, -1).normalized(), Vec3(-0.7, 0.1, -0.7).normalized(), Vec3(Vec3::Zero())}) {
+      Eigen::RowVector3d dP, dn;
+      const double E = lamp_irradiance(lamps, P, n, &dP, &dn);
+      ASSERT_GT(E, 0);
+      for (int i = 0; i < 3; ++i) {
+        const double h = 1e-6;
+        const Vec3 e = Vec3::Unit(i) * h;
+        EXPECT_NEAR((lamp_irradiance(lamps, P + e, n) - lamp_irradiance(lamps, P - e, n)) / (2 * h), dP(i),
+                    1e-6 * std::max(1.0, std::abs(dP(i))))
+            << P.transpose() << " | " << n.transpose() << " d/dP" << i;
+        if (n.squaredNorm() > 0)
+          EXPECT_NEAR((lamp_irradiance(lamps, P, n + e) - lamp_irradiance(lamps, P, n - e)) / (2 * h), dn(i),
+                      1e-6 * std::max(1.0, std::abs(dn(i))));
+      }
+    }
+}
+
 }  // namespace
 }  // namespace mcvo::vo

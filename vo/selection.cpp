@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vo/photometric.hpp"
+
 namespace mcvo::vo {
 
 int selection_target(const SelectionOptions& o, int width, int height) {
@@ -120,6 +122,18 @@ std::vector<Candidate> select_candidates(const CameraPyramid& p, const Selection
     const float* c = gy.ptr<float>(y);
     float* r = gn.ptr<float>(y);
     for (int x = 0; x < gx.cols; ++x) r[x] = std::sqrt(a[x] * a[x] + c[x] * c[x]);
+  }
+  // Clipped pixels: no candidate whose pattern (radius 2) touches one.
+  const cv::Mat& im = p.image[0];
+  for (int y = 0; y < im.rows; ++y) {
+    const float* row = im.ptr<float>(y);
+    for (int x = 0; x < im.cols; ++x) {
+      if (!(row[x] > o.max_intensity)) continue;
+      for (int yy = std::max(0, y - kPatternRadius); yy <= std::min(im.rows - 1, y + kPatternRadius); ++yy) {
+        float* g = gn.ptr<float>(yy);
+        for (int xx = std::max(0, x - kPatternRadius); xx <= std::min(im.cols - 1, x + kPatternRadius); ++xx) g[xx] = 0;
+      }
+    }
   }
   const cv::Mat thr = adaptive_threshold_map(gn, o);
   const int target = selection_target(o, gx.cols, gx.rows);

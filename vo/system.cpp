@@ -46,7 +46,8 @@ VoSystem::VoSystem(const Rig& rig, const VoOptions& options) : rig_(rig), option
   if (!r.empty()) throw std::invalid_argument(r);
   pyramid_levels_ = options_.pyramid.levels;
   for (const auto& c : rig_.cameras)
-    pyramid_levels_ = std::min(pyramid_levels_, options_.pyramid.levels_for(c.camera.width(), c.camera.height()));
+    pyramid_levels_ = std::min(pyramid_levels_, options_.pyramid.levels_for(c.camera.width(), c.camera.height(),
+                                                                           options_.photometric.active_illumination));
   if (options_.photometric.calibration) photometric_ = PhotometricModel(rig_, pyramid_levels_);
   tracker_ = std::make_unique<Tracker>(rig_, options_.photometric, options_.tracker);
   mapper_ = std::make_unique<LocalMapper>(rig_, options_);
@@ -124,8 +125,12 @@ bool VoSystem::make_keyframe(const MultiFrame& frame, FramePyramids pyr, const S
     px.reserve(cands.size());
     for (const auto& cd : cands) px.push_back(cd.u);
     std::vector<double> rho(px.size(), 0.0);
+    std::vector<Vec3> normals(px.size(), Vec3::Zero());
     if (gt) {
-      if (frame.cameras[c].depth_m) rho = groundtruth_depths(*frame.cameras[c].depth_m, cam, px);
+      if (frame.cameras[c].depth_m) {
+        rho = groundtruth_depths(*frame.cameras[c].depth_m, cam, px);
+        normals = groundtruth_normals(*frame.cameras[c].depth_m, cam, px);
+      }
     } else {
       const int j = rig_.cameras[c].stereo_partner;
       if (j >= 0) {
@@ -141,6 +146,7 @@ bool VoSystem::make_keyframe(const MultiFrame& frame, FramePyramids pyr, const S
       p.selection_level = cands[i].selection_level;
       if (!cam.unproject(px[i], &p.bearing)) continue;
       p.rho = rho[i];
+      p.normal = normals[i];
       p.active = rho[i] > 0 && std::isfinite(rho[i]);
       total += p.active ? 1 : 0;
       kf->points[c].push_back(p);
@@ -232,19 +238,27 @@ FrameStatus VoSystem::process(const MultiFrame& frame) {
     const double limit = last_good_rmse_ > 0 ? options_.tracker.rmse_factor * good_rmse : 1e300;
     TrackResult res = tracker_->track(pyr, state_for(motion));
     st.hypotheses_tried = 1;
-    if (!res.ok || res.rmse > limit) {
+    const bool velocity_known = recent_.size() >= 2;
+    if (!res.ok || res.rmse > limit || !velocity_known) {
       // Further hypotheses, screened on the coarsest level only; the best gets the full pass.
       std::vector<SE3> hyps;
-      hyps.push_back(scale_motion(motion, 2.0));
-      hyps.push_back(scale_motion(motion, 0.5));
-      hyps.push_back(SE3::identity());
-      const double r = options_.tracker.rotation_hypothesis_deg * M_PI / 180.0;
-      for (int dx = -1; dx <= 1; ++dx)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dz = -1; dz <= 1; ++dz) {
-            if (dx == 0 && dy == 0 && dz == 0) continue;
-            hyps.push_back(motion * SE3(so3_exp(Vec3(dx, dy, dz) * r), Vec3::Zero()));
-          }
+      if (!velocity_known) {
+        // Nothing predicts the motion yet (zero was tried): forward speeds of the vehicle over
+        // the frame interval.
+        const double dt = ns_to_s(frame.t_ns - recent_.back().first);
+        for (double v : options_.tracker.start_speeds_mps) hyps.push_back(SE3(Quat::Identity(), Vec3(v * dt, 0, 0)));
+      } else {
+        hyps.push_back(scale_motion(motion, 2.0));
+        hyps.push_back(scale_motion(motion, 0.5));
+        hyps.push_back(SE3::identity());
+        const double r = options_.tracker.rotation_hypothesis_deg * M_PI / 180.0;
+        for (int dx = -1; dx <= 1; ++dx)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dz = -1; dz <= 1; ++dz) {
+              if (dx == 0 && dy == 0 && dz == 0) continue;
+              hyps.push_back(motion * SE3(so3_exp(Vec3(dx, dy, dz) * r), Vec3::Zero()));
+            }
+      }
       if (static_cast<int>(hyps.size()) > options_.tracker.max_hypotheses - 1)
         hyps.resize(std::max(0, options_.tracker.max_hypotheses - 1));
       double best_e = 1e300;

@@ -26,8 +26,10 @@ double exposure_ratio(double t_target, double t_host, bool use) {
 
 bool evaluate_point(const RefPoint& p, const SE3& T_cam_body_target, const SE3& T_target_host,
                     const SE3& T_body_cam_host, const Camera& cam, const cv::Mat& image,
-                    const cv::Mat* vignetting, double exposure_ratio, const Vec2& affine, bool active_illumination,
-                    PointResidual* out, bool jacobians) {
+                    const TargetPhotometry& ph, const Vec2& affine, PointResidual* out, bool jacobians) {
+  const cv::Mat* vignetting = ph.vignetting;
+  const bool active_illumination = ph.active_illumination;
+  const std::vector<CameraLamp>* lamps = ph.lamps;
   const Vec3 Pb = T_body_cam_host.rotation() * p.bearing + T_body_cam_host.translation() * p.rho;
   const Mat3 R_th = T_target_host.rotation();
   const Vec3 Y = R_th * Pb + T_target_host.translation() * p.rho;
@@ -38,16 +40,32 @@ bool evaluate_point(const RefPoint& p, const SE3& T_cam_body_target, const SE3& 
   if (!cam.project(X, &uv, jacobians ? &d_uv_d_X : nullptr)) return false;
   if (!std::isfinite(uv.x()) || !std::isfinite(uv.y())) return false;
   out->u_target = uv;
+  // Brightness factor of the rig's own light, s, and (for the Jacobian) its gradient by X and by
+  // the normal in the target camera.
   double s = 1.0;
-  Eigen::RowVector3d d_s_d_X = Eigen::RowVector3d::Zero();
-  if (active_illumination) {
+  Eigen::RowVector3d d_s_d_X = Eigen::RowVector3d::Zero(), d_s_d_n = Eigen::RowVector3d::Zero();
+  const bool lamp_model = active_illumination && lamps && !lamps->empty();
+  Vec3 n_body = Vec3::Zero();  // the normal in the target body frame
+  if (lamp_model) {
+    if (!(p.host_irradiance > 0)) return false;
+    n_body = R_th * (T_body_cam_host.rotation() * p.normal);
+    const Vec3 n_t = R_cb * n_body;
+    Eigen::RowVector3d d_E_d_P, d_E_d_n;
+    const double E = lamp_irradiance(*lamps, X / p.rho, n_t, jacobians ? &d_E_d_P : nullptr,
+                                     jacobians ? &d_E_d_n : nullptr);
+    s = E / p.host_irradiance;
+    if (jacobians) {
+      d_s_d_X = d_E_d_P / (p.rho * p.host_irradiance);
+      d_s_d_n = d_E_d_n / p.host_irradiance;
+    }
+  } else if (active_illumination) {
     const double n2 = X.squaredNorm();
     s = 1.0 / n2;
     d_s_d_X = -2.0 * X.transpose() / (n2 * n2);
   }
   PatternVignetting vt;
   if (!sample_vignetting(vignetting, uv.x(), uv.y(), &vt)) return false;
-  const double gain = exposure_ratio * std::exp(affine.x());
+  const double gain = ph.exposure_ratio * std::exp(affine.x());
   Eigen::Matrix<double, 3, 6> d_X_d_pose;
   Eigen::Matrix<double, 2, 6> d_uv_d_pose;
   Eigen::Matrix<double, 1, 6> d_s_d_pose;
@@ -56,15 +74,25 @@ bool evaluate_point(const RefPoint& p, const SE3& T_cam_body_target, const SE3& 
     d_X_d_pose.rightCols<3>() = -R_cb * hat(Y);
     d_uv_d_pose = d_uv_d_X * d_X_d_pose;
     d_s_d_pose = d_s_d_X * d_X_d_pose;
+    // The normal turns with the rotation only: n_t = R_cb exp(w) R_th R_bc n_h.
+    if (lamp_model) d_s_d_pose.rightCols<3>() -= d_s_d_n * R_cb * hat(n_body);
   }
   for (int k = 0; k < kPatternSize; ++k) {
     float v, gx, gy;
     if (!sample_bilinear(image, uv.x() + kPattern[k][0], uv.y() + kPattern[k][1], &v, &gx, &gy)) return false;
     const double host = p.host[k] * vt.v[k];  // the host radiance as the target's pixel sees it
-    out->r[k] = v - (gain * s * host + affine.y());
+    const double predicted = gain * s * host + affine.y();
+    // Beyond the white level the sensor clips: the prediction does too, and no longer depends on
+    // the parameters (only the image term of the Jacobian remains).
+    const bool clipped = predicted > ph.white_level;
+    out->r[k] = v - (clipped ? ph.white_level : predicted);
     out->grad_sq[k] = static_cast<double>(gx) * gx + static_cast<double>(gy) * gy;
     if (jacobians) {
       out->d_r_d_pose.row(k) = gx * d_uv_d_pose.row(0) + gy * d_uv_d_pose.row(1);
+      if (clipped) {
+        out->d_r_d_affine.row(k).setZero();
+        continue;
+      }
       if (active_illumination) out->d_r_d_pose.row(k) -= gain * host * d_s_d_pose;
       if (vignetting)
         out->d_r_d_pose.row(k) -=
@@ -78,7 +106,21 @@ bool evaluate_point(const RefPoint& p, const SE3& T_cam_body_target, const SE3& 
 
 Tracker::Tracker(const Rig& rig, const PhotometricOptions& photometric, const TrackerOptions& options)
     : rig_(rig), photo_(photometric), opt_(options) {
-  for (const auto& c : rig_.cameras) T_cam_body_.push_back(c.T_body_cam.inverse());
+  for (const auto& c : rig_.cameras) {
+    T_cam_body_.push_back(c.T_body_cam.inverse());
+    lamps_.push_back(photo_.active_illumination ? lamps_in_camera(rig_.illuminators, T_cam_body_.back())
+                                                : std::vector<CameraLamp>{});
+  }
+}
+
+TargetPhotometry Tracker::photometry(int cam, const CameraPyramid& target, int level) const {
+  TargetPhotometry ph;
+  ph.vignetting = target.vignetting_at(level);
+  ph.exposure_ratio = exposure_ratio(target.exposure_s, host_exposure_[cam], photo_.use_exposure);
+  ph.active_illumination = photo_.active_illumination;
+  ph.lamps = &lamps_[cam];
+  ph.white_level = photo_.white_level;
+  return ph;
 }
 
 int Tracker::reference_points() const {
@@ -109,6 +151,12 @@ void Tracker::set_reference(const Keyframe& kf) {
         RefPoint rp;
         rp.bearing = mp.bearing;
         rp.rho = mp.rho;
+        rp.normal = mp.normal;
+        if (!lamps_[c].empty()) {
+          // Points the lamps do not reach carry no brightness to predict.
+          rp.host_irradiance = lamp_irradiance(lamps_[c], mp.bearing / mp.rho, mp.normal);
+          if (!(rp.host_irradiance > 0)) continue;
+        }
         rp.u = (mp.u.array() + 0.5) * scale - 0.5;
         rp.index = static_cast<int>(i);
         if (l >= 2) {
@@ -167,14 +215,12 @@ void Tracker::evaluate(int level, const FramePyramids& target, const TrackState&
     if (level >= tp.levels()) continue;
     const Camera& cam = tp.camera[level];
     const cv::Mat& im = tp.image[level];
-    const double ratio = exposure_ratio(tp.exposure_s, host_exposure_[c], photo_.use_exposure);
     const SE3& T_bc = rig_.cameras[c].T_body_cam;
     Eigen::Matrix<double, 8, 8> Hc = Eigen::Matrix<double, 8, 8>::Zero();
     Eigen::Matrix<double, 8, 1> bc = Eigen::Matrix<double, 8, 1>::Zero();
     for (const RefPoint& p : levels_[level][c]) {
-      if (!evaluate_point(p, T_cam_body_[c], s.T_target_host, T_bc, cam, im, tp.vignetting_at(level), ratio,
-                          s.affine[c],
-                          photo_.active_illumination, &pr, build))
+      if (!evaluate_point(p, T_cam_body_[c], s.T_target_host, T_bc, cam, im, photometry(c, tp, level), s.affine[c],
+                          &pr, build))
         continue;
       ++acc->points;
       double ss = 0;
@@ -366,12 +412,11 @@ std::vector<std::vector<bool>> Tracker::outliers(const FramePyramids& target, co
   PointResidual pr;
   for (int c = 0; c < rig_.size(); ++c) {
     const CameraPyramid& tp = target.cams[c];
-    const double ratio = exposure_ratio(tp.exposure_s, host_exposure_[c], photo_.use_exposure);
     for (const RefPoint& p : levels_[0][c]) {
       if (static_cast<int>(out[c].size()) <= p.index) out[c].resize(p.index + 1, false);
       if (uv && static_cast<int>((*uv)[c].size()) <= p.index) (*uv)[c].resize(p.index + 1, nan);
       if (!evaluate_point(p, T_cam_body_[c], s.T_target_host, rig_.cameras[c].T_body_cam, tp.camera[0],
-                          tp.image[0], tp.vignetting_at(0), ratio, s.affine[c], photo_.active_illumination, &pr, false)) {
+                          tp.image[0], photometry(c, tp, 0), s.affine[c], &pr, false)) {
         out[c][p.index] = true;
         continue;
       }

@@ -9,8 +9,10 @@
 // (the window optimizer's model: (I_t - b_t) / V_t = g e^(a_t - a_h) s (I_h - b_h) / V_h), with
 // a = a_t - a_h relative to the host and b_t the target's own offset (b_h is the keyframe's),
 // with g the exposure ratio t_target / t_host (1 when unknown), s = 1/|X|^2 with
-// active illumination (= (d_host/d_target)^2) and 1 otherwise, V the cameras' vignetting
-// (1 when not calibrated).
+// active illumination (= (d_host/d_target)^2, a lamp at the camera centre) and 1 otherwise, V the
+// cameras' vignetting (1 when not calibrated). With the rig's lamps known (Rig::illuminators,
+// target_lamps non-empty), active illumination uses s = E_t / E_h instead: lamp_irradiance at
+// the point with its normal where known, in the target frame and in the host keyframe.
 #include <array>
 #include <string>
 #include <vector>
@@ -20,6 +22,7 @@
 #include "core/rig.hpp"
 #include "vo/keyframe.hpp"
 #include "vo/options.hpp"
+#include "vo/photometric.hpp"
 
 namespace mcvo::vo {
 
@@ -27,6 +30,8 @@ namespace mcvo::vo {
 struct RefPoint {
   Vec3 bearing;                 // unit bearing in the host camera
   double rho = 0;               // inverse distance
+  Vec3 normal = Vec3::Zero();   // surface normal in the host camera (0: unknown)
+  double host_irradiance = 0;   // E of the rig's lamps at the host (lamp model only)
   Vec2 u;                       // pixel at this level
   std::array<float, 8> host{};  // (I_h - b_h) / V_h over the pattern at this level
   int index = -1;               // index into the keyframe camera's points
@@ -41,10 +46,17 @@ struct PointResidual {
   Eigen::Matrix<double, 8, 2> d_r_d_affine;     // (a, b)
   Vec2 u_target;
 };
+// What the residual knows of the target image's photometry besides its pixels.
+struct TargetPhotometry {
+  const cv::Mat* vignetting = nullptr;            // V of the target camera at this level; null: 1
+  double exposure_ratio = 1.0;                    // t_target / t_host (1 when unknown)
+  bool active_illumination = false;               // the rig's own light
+  const std::vector<CameraLamp>* lamps = nullptr; // the rig's lamps in the target camera (empty: at the centre)
+  double white_level = 1e30;                      // predictions clip here, as the sensor does
+};
 bool evaluate_point(const RefPoint& p, const SE3& T_cam_body_target, const SE3& T_target_host,
                     const SE3& T_body_cam_host, const Camera& target_camera, const cv::Mat& target_image,
-                    const cv::Mat* target_vignetting, double exposure_ratio, const Vec2& affine, bool active_illumination,
-                    PointResidual* out, bool jacobians = true);
+                    const TargetPhotometry& photometry, const Vec2& affine, PointResidual* out, bool jacobians = true);
 
 struct TrackState {
   SE3 T_target_host;            // body(target) <- body(host keyframe)
@@ -104,12 +116,14 @@ class Tracker {
   Accum optimize_level(int level, const FramePyramids& target, TrackState* s, const TrackState& prior,
                        int iterations, double* cutoff) const;
   TrackState apply(const TrackState& s, const Eigen::VectorXd& dx) const;
+  TargetPhotometry photometry(int cam, const CameraPyramid& target, int level) const;
 
   Rig rig_;
   PhotometricOptions photo_;
   TrackerOptions opt_;
   std::vector<SE3> T_cam_body_;
   std::vector<double> host_exposure_;
+  std::vector<std::vector<CameraLamp>> lamps_;  // per camera; empty without a lamp model
   // levels_[l][cam] = points
   std::vector<std::vector<std::vector<RefPoint>>> levels_;
 };

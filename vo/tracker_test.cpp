@@ -55,8 +55,15 @@ Keyframe make_keyframe(const Rig& rig, const MultiFrame& f, const VoOptions& o) 
 // Analytic Jacobians of the pattern residual against central differences, for the left
 // perturbation of T_target_host and for (a, b), pinhole and fisheye, with and without the
 // active-illumination factor.
-void check_jacobians(const std::string& model, bool active_illumination, bool vignetting = false) {
+void check_jacobians(const std::string& model, bool active_illumination, bool vignetting = false,
+                     bool lamps = false) {
   Rig rig = test_rig("surround-1x2", 160, 120, model);
+  if (lamps) {
+    // Two spots ahead of the rig and to its side (cones whose edges cross the view) and a point lamp.
+    rig.illuminators = {{Vec3(0.4, 0.1, 1.3), Vec3(1, 0.1, -0.1).normalized(), 60, std::cos(0.3), std::cos(0.7)},
+                        {Vec3(0.2, 0.4, 1.2), Vec3(0.6, 1, -0.05).normalized(), 40, std::cos(0.2), std::cos(0.9)},
+                        {Vec3(0, 0, 2.0), Vec3::UnitX(), 10, -1, -1}};
+  }
   for (auto& c : rig.cameras) c.photometric.vignetting = vignetting ? 1.0 : 0.0;
   const PhotometricModel photometric(rig, 1);
   const auto vmaps = photometric.vignetting(0);
@@ -72,6 +79,12 @@ void check_jacobians(const std::string& model, bool active_illumination, bool vi
   const FramePyramids ph = build_frame_pyramids(fh, rig, 1), pt = build_frame_pyramids(ft, rig, 1);
   const Camera& camera = rig.cameras[cam].camera;
   const SE3 T_cb = rig.cameras[cam].T_body_cam.inverse();
+  const std::vector<CameraLamp> cam_lamps = lamps_in_camera(rig.illuminators, T_cb);
+  TargetPhotometry photometry;
+  photometry.vignetting = vmap;
+  photometry.exposure_ratio = 1.3;
+  photometry.active_illumination = active_illumination;
+  photometry.lamps = &cam_lamps;
   const Vec2 affine(0.1, -3.0);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> ux(20, 140), uy(20, 100);
@@ -81,14 +94,19 @@ void check_jacobians(const std::string& model, bool active_illumination, bool vi
     p.u = Vec2(ux(rng), uy(rng));
     camera.unproject(p.u, &p.bearing);
     p.rho = 1.0 / (4.0 + 6.0 * ux(rng) / 160.0);
+    if (lamps) {
+      // A tilted surface facing the camera; the host irradiance from the same lamps.
+      p.normal = (-p.bearing + Vec3(0.4 * std::sin(trial), 0.3 * std::cos(trial), 0)).normalized();
+      p.host_irradiance = lamp_irradiance(cam_lamps, p.bearing / p.rho, p.normal);
+      if (!(p.host_irradiance > 0)) continue;
+    }
     for (int k = 0; k < 8; ++k) {
       float v;
       ASSERT_TRUE(sample_bilinear(ph.cams[cam].image[0], p.u.x() + kPattern[k][0], p.u.y() + kPattern[k][1], &v));
       p.host[k] = v;
     }
     PointResidual r0;
-    if (!evaluate_point(p, T_cb, T_th, rig.cameras[cam].T_body_cam, camera, pt.cams[cam].image[0], vmap, 1.3, affine,
-                        active_illumination, &r0))
+    if (!evaluate_point(p, T_cb, T_th, rig.cameras[cam].T_body_cam, camera, pt.cams[cam].image[0], photometry, affine, &r0))
       continue;
     // Central differences are only meaningful away from the kinks of bilinear interpolation.
     const double fx = r0.u_target.x() - std::floor(r0.u_target.x()), fy = r0.u_target.y() - std::floor(r0.u_target.y());
@@ -101,9 +119,9 @@ void check_jacobians(const std::string& model, bool active_illumination, bool vi
       e[d] = h;
       PointResidual rp, rm;
       ok = evaluate_point(p, T_cb, SE3::exp(e) * T_th, rig.cameras[cam].T_body_cam, camera, pt.cams[cam].image[0],
-                          vmap, 1.3, affine, active_illumination, &rp, false) &&
+                          photometry, affine, &rp, false) &&
            evaluate_point(p, T_cb, SE3::exp(-e) * T_th, rig.cameras[cam].T_body_cam, camera, pt.cams[cam].image[0],
-                          vmap, 1.3, affine, active_illumination, &rm, false);
+                          photometry, affine, &rm, false);
       for (int k = 0; k < 8 && ok; ++k) num_pose(k, d) = (rp.r[k] - rm.r[k]) / (2 * h);
     }
     if (!ok) continue;
@@ -112,10 +130,10 @@ void check_jacobians(const std::string& model, bool active_illumination, bool vi
       Vec2 e = Vec2::Zero();
       e[d] = 1e-4;
       PointResidual rp, rm;
-      ASSERT_TRUE(evaluate_point(p, T_cb, T_th, rig.cameras[cam].T_body_cam, camera, pt.cams[cam].image[0], vmap, 1.3,
-                                 affine + e, active_illumination, &rp, false));
-      ASSERT_TRUE(evaluate_point(p, T_cb, T_th, rig.cameras[cam].T_body_cam, camera, pt.cams[cam].image[0], vmap, 1.3,
-                                 affine - e, active_illumination, &rm, false));
+      ASSERT_TRUE(evaluate_point(p, T_cb, T_th, rig.cameras[cam].T_body_cam, camera, pt.cams[cam].image[0], photometry,
+                                 affine + e, &rp, false));
+      ASSERT_TRUE(evaluate_point(p, T_cb, T_th, rig.cameras[cam].T_body_cam, camera, pt.cams[cam].image[0], photometry,
+                                 affine - e, &rm, false));
       for (int k = 0; k < 8; ++k) num_aff(k, d) = (rp.r[k] - rm.r[k]) / 2e-4;
     }
     const double scale = std::max(1.0, r0.d_r_d_pose.cwiseAbs().maxCoeff());
@@ -132,6 +150,8 @@ TEST(Tracker, JacobiansMatchCentralDifferencesFisheye) { check_jacobians("kannal
 TEST(Tracker, JacobiansMatchCentralDifferencesActiveIllumination) { check_jacobians("pinhole", true); }
 TEST(Tracker, JacobiansMatchCentralDifferencesVignetting) { check_jacobians("pinhole", true, true); }
 TEST(Tracker, JacobiansMatchCentralDifferencesFisheyeVignetting) { check_jacobians("kannala-brandt", false, true); }
+TEST(Tracker, JacobiansMatchCentralDifferencesRigLamps) { check_jacobians("pinhole", true, true, true); }
+TEST(Tracker, JacobiansMatchCentralDifferencesFisheyeRigLamps) { check_jacobians("kannala-brandt", true, false, true); }
 
 struct PoseError {
   double t_m, r_deg;

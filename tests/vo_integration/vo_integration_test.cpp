@@ -72,6 +72,7 @@ Errors run(const std::string& lighting, bool active_illumination, double duratio
     const SE3 gt = truth[h].inverse() * truth[k];
     const SE3 d = est.inverse() * gt;
     e.t_m.push_back(d.translation().norm());
+    if (std::getenv("MCVO_VO_DEBUG")) std::fprintf(stderr, "frame %zu vs kf frame %d: %.4f m (%.4f %.4f %.4f)\n", k, h, d.translation().norm(), d.translation().x(), d.translation().y(), d.translation().z());
     e.r_deg.push_back(d.rotation_angle() * 180.0 / M_PI);
   }
   std::printf("vo_integration %s: tracked %d of %d, %d keyframes, median keyframe->frame error %.4f m, %.4f deg\n",

@@ -49,19 +49,32 @@ bool PhotometricTerm::init(const cv::Mat& host_image, const cv::Mat* host_vignet
   return true;
 }
 
-bool PhotometricTerm::evaluate(const Vec3& X, const double* ab_h, const double* ab_t,
-                               double* residuals, double* d_r_d_X, double* d_r_d_ab_host,
+bool PhotometricTerm::evaluate(const Vec3& X, double rho, const double* ab_h, const double* ab_t,
+                               double* residuals, double* d_r_d_X, double* d_r_d_rho, double* d_r_d_ab_host,
                                double* d_r_d_ab_target) const {
   Vec2 uv;
   Mat23 d_uv_d_X;
   if (!target_camera->project(X, &uv, &d_uv_d_X) || !target_camera->in_image(uv, margin))
     return false;
   const double s = exposure_ratio * std::exp(ab_t[0] - ab_h[0]);
-  // Active illumination: lamp at the camera, irradiance ~ 1/d^2, so the host intensity seen
-  // from the target scales by (d_host/d_target)^2 = 1/|X|^2 (X is rho times the point).
-  double g = 1.0;
+  // The rig's own light: with its lamps known, g = E_t / E_h of the lamps' irradiance at the
+  // point (normal unknown: cosines 1), which depends on the metric point, i.e. on X and rho;
+  // without them a lamp at the camera centre, irradiance ~ 1/d^2, so g = (d_host/d_target)^2 =
+  // 1/|X|^2 (X is rho times the point).
+  double g = 1.0, d_g_d_rho = 0.0;
   Eigen::RowVector3d d_g_d_X = Eigen::RowVector3d::Zero();
-  if (active_illumination) {
+  if (active_illumination && target_lamps && !target_lamps->empty() && host_lamps) {
+    if (!(rho > 0)) return false;
+    Eigen::RowVector3d d_Et_d_P, d_Eh_d_P;
+    const Vec3 P_h = bearing / rho;
+    const double E_h = lamp_irradiance(*host_lamps, P_h, Vec3::Zero(), &d_Eh_d_P);
+    if (!(E_h > 0)) return false;
+    const double E_t = lamp_irradiance(*target_lamps, X / rho, Vec3::Zero(), &d_Et_d_P);
+    g = E_t / E_h;
+    d_g_d_X = d_Et_d_P / (rho * E_h);
+    // P_t = X / rho and P_h = f / rho: d/d rho = -P / rho.
+    d_g_d_rho = (-d_Et_d_P.dot(X / rho) / rho - g * (-d_Eh_d_P.dot(P_h) / rho)) / E_h;
+  } else if (active_illumination) {
     const double n2 = X.squaredNorm();
     g = 1.0 / n2;
     d_g_d_X = -2.0 * X.transpose() / (n2 * n2);
@@ -76,21 +89,27 @@ bool PhotometricTerm::evaluate(const Vec3& X, const double* ab_h, const double* 
     const double w = sqrt_weight[k];
     const double radiance = (host_intensity[k] - ab_h[1]) * host_inverse_vignetting[k];
     const double h = radiance * vt.v[k];
-    residuals[k] = w * ((v - ab_t[1]) - s * g * h);
+    // The sensor clips at the white level, and so does the prediction: beyond it the residual
+    // no longer depends on the brightness model (only on where the point lands).
+    const bool clipped = ab_t[1] + s * g * h > white_level;
+    residuals[k] = w * (v - (clipped ? white_level : ab_t[1] + s * g * h));
+    const double m = clipped ? 0.0 : 1.0;
     if (d_r_d_X) {
-      const Eigen::RowVector2d d_r_d_uv(du - s * g * radiance * vt.d_v_du[k], dv - s * g * radiance * vt.d_v_dv[k]);
-      const Eigen::RowVector3d row = w * (d_r_d_uv * d_uv_d_X - s * h * d_g_d_X);
+      const Eigen::RowVector2d d_r_d_uv(du - m * s * g * radiance * vt.d_v_du[k],
+                                        dv - m * s * g * radiance * vt.d_v_dv[k]);
+      const Eigen::RowVector3d row = w * (d_r_d_uv * d_uv_d_X - m * s * h * d_g_d_X);
       d_r_d_X[3 * k] = row(0);
       d_r_d_X[3 * k + 1] = row(1);
       d_r_d_X[3 * k + 2] = row(2);
     }
+    if (d_r_d_rho) d_r_d_rho[k] = -m * w * s * h * d_g_d_rho;
     if (d_r_d_ab_host) {
-      d_r_d_ab_host[2 * k] = w * s * g * h;
-      d_r_d_ab_host[2 * k + 1] = w * s * g * host_inverse_vignetting[k] * vt.v[k];
+      d_r_d_ab_host[2 * k] = m * w * s * g * h;
+      d_r_d_ab_host[2 * k + 1] = m * w * s * g * host_inverse_vignetting[k] * vt.v[k];
     }
     if (d_r_d_ab_target) {
-      d_r_d_ab_target[2 * k] = -w * s * g * h;
-      d_r_d_ab_target[2 * k + 1] = -w;
+      d_r_d_ab_target[2 * k] = -m * w * s * g * h;
+      d_r_d_ab_target[2 * k + 1] = -m * w;
     }
   }
   return true;
@@ -126,9 +145,10 @@ bool linearize_temporal(const PhotometricTerm& term, const SE3& T_world_host, co
   const Mat3 R_cw = T_ct_world.rotation();
   const Vec3 Xw = T_world_ch.rotation() * term.bearing + T_world_ch.translation() * rho;  // rho * p_w
   const Vec3 X = R_cw * Xw + T_ct_world.translation() * rho;
-  if (!want_jacobians) return term.evaluate(X, ab_h, ab_t, out->r.data(), nullptr, nullptr, nullptr);
+  if (!want_jacobians) return term.evaluate(X, rho, ab_h, ab_t, out->r.data(), nullptr, nullptr, nullptr, nullptr);
   Mat83 d_r_d_X;
-  if (!term.evaluate(X, ab_h, ab_t, out->r.data(), d_r_d_X.data(), out->J_ab_host.data(),
+  Vec8 d_r_d_rho;
+  if (!term.evaluate(X, rho, ab_h, ab_t, out->r.data(), d_r_d_X.data(), d_r_d_rho.data(), out->J_ab_host.data(),
                      out->J_ab_target.data()))
     return false;
   Eigen::Matrix<double, 3, 6> d_Xw_d_delta;
@@ -137,7 +157,7 @@ bool linearize_temporal(const PhotometricTerm& term, const SE3& T_world_host, co
   out->J_host = d_r_d_X * d_X_d_host;
   out->J_target = -out->J_host;
   // d X / d rho = translation of T_ct_ch = R_cw t_wch + t_ctw.
-  out->J_rho = d_r_d_X * (R_cw * T_world_ch.translation() + T_ct_world.translation());
+  out->J_rho = d_r_d_X * (R_cw * T_world_ch.translation() + T_ct_world.translation()) + d_r_d_rho;
   return true;
 }
 
@@ -195,16 +215,17 @@ bool StereoCost::Evaluate(double const* const* p, double* residuals, double** ja
   const Vec3 X = T_target_host_.rotation() * term_.bearing + T_target_host_.translation() * rho;
   Mat83 d_r_d_X;
   Mat82 ab_h, ab_t;
+  Vec8 d_r_d_rho;
   const bool want = jacobians != nullptr;
-  if (!term_.evaluate(X, p[0], p[1], residuals, want ? d_r_d_X.data() : nullptr,
-                      want ? ab_h.data() : nullptr, want ? ab_t.data() : nullptr)) {
+  if (!term_.evaluate(X, rho, p[0], p[1], residuals, want ? d_r_d_X.data() : nullptr,
+                      want ? d_r_d_rho.data() : nullptr, want ? ab_h.data() : nullptr, want ? ab_t.data() : nullptr)) {
     zero_block(*this, residuals, jacobians);
     return true;
   }
   if (!want) return true;
   if (jacobians[0]) store<Mat82>(jacobians[0], ab_h);
   if (jacobians[1]) store<Mat82>(jacobians[1], ab_t);
-  if (jacobians[2]) store<Vec8>(jacobians[2], d_r_d_X * T_target_host_.translation());
+  if (jacobians[2]) store<Vec8>(jacobians[2], d_r_d_X * T_target_host_.translation() + d_r_d_rho);
   return true;
 }
 
@@ -275,6 +296,7 @@ struct PointResidual {
 
 // Builds the residuals of a point at the current estimate (only targets it projects into).
 std::vector<PointResidual> build_point_residuals(const Rig& rig, const WindowOptions& o,
+                                                 const std::vector<std::vector<CameraLamp>>& lamps,
                                                  const std::vector<WindowKeyframe>& kfs,
                                                  const WindowState& st, int h, int i,
                                                  const Vec2& uv, double rho) {
@@ -282,6 +304,8 @@ std::vector<PointResidual> build_point_residuals(const Rig& rig, const WindowOpt
   PhotometricTerm base;
   base.margin = kPatternRadius + 1.0;  // evaluation only needs the pattern sampleable
   base.active_illumination = o.active_illumination;
+  base.white_level = o.white_level;
+  base.host_lamps = &lamps[i];
   const Camera& host_cam = rig.cameras[i].camera;
   if (!host_cam.in_image(uv, o.image_margin)) return out;
   if (!base.init(kfs[h].images[i], vignetting_of(kfs[h], i), host_cam, uv, o.gradient_c)) return out;
@@ -297,6 +321,7 @@ std::vector<PointResidual> build_point_residuals(const Rig& rig, const WindowOpt
       term.target_image = &kfs[t].images[j];
       term.target_vignetting = vignetting_of(kfs[t], j);
       term.target_camera = &rig.cameras[j].camera;
+      term.target_lamps = &lamps[j];
       term.exposure_ratio = exposure_ratio(kfs[h], i, kfs[t], j, o.use_exposure);
       std::unique_ptr<ceres::CostFunction> cost;
       if (stereo) {
@@ -313,7 +338,7 @@ std::vector<PointResidual> build_point_residuals(const Rig& rig, const WindowOpt
       Vec2 q;
       if (!term.target_camera->project_to_image(X, &q, o.image_margin)) continue;
       double r[kPatternSize];
-      if (!term.evaluate(X, st.affine(h, i), st.affine(t, j), r, nullptr, nullptr, nullptr))
+      if (!term.evaluate(X, rho, st.affine(h, i), st.affine(t, j), r, nullptr, nullptr, nullptr, nullptr))
         continue;
       PointResidual pr;
       pr.target_kf = static_cast<int>(t);
@@ -379,6 +404,9 @@ WindowOptimizer::WindowOptimizer(const Rig& rig, WindowOptions options)
     : rig_(rig), options_(std::move(options)) {
   if (const std::string e = options_.check(); !e.empty()) throw std::invalid_argument(e);
   if (rig_.size() < 1) throw std::invalid_argument("window: rig has no cameras");
+  for (const RigCamera& c : rig_.cameras)
+    lamps_.push_back(options_.active_illumination ? lamps_in_camera(rig_.illuminators, c.T_body_cam.inverse())
+                                                  : std::vector<CameraLamp>{});
 }
 
 WindowOptimizer::~WindowOptimizer() = default;
@@ -414,7 +442,7 @@ WindowSummary WindowOptimizer::optimize(std::vector<WindowKeyframe>& kfs, std::v
   for (int p : select_points(options_, st, pts, C)) {
     const WindowPoint& wp = pts[p];
     const int h = st.index.at(wp.host_keyframe_id), i = wp.host_camera;
-    auto res = build_point_residuals(rig_, options_, kfs, st, h, i, wp.uv, st.rho[p]);
+    auto res = build_point_residuals(rig_, options_, lamps_, kfs, st, h, i, wp.uv, st.rho[p]);
     if (res.empty()) continue;
     for (PointResidual& r : res) {
       ceres::ResidualBlockId id;
@@ -564,7 +592,7 @@ MarginalizationSummary WindowOptimizer::marginalize(int64_t keyframe_id, std::ve
     const WindowPoint& wp = pts[p];
     if (st.index.at(wp.host_keyframe_id) != L) continue;
     const int i = wp.host_camera;
-    auto res = build_point_residuals(rig_, options_, kfs, st, L, i, wp.uv, st.rho[p]);
+    auto res = build_point_residuals(rig_, options_, lamps_, kfs, st, L, i, wp.uv, st.rho[p]);
     Eigen::VectorXd h_s_rho = Eigen::VectorXd::Zero(N);
     double h_rho_rho = 0, b_rho = 0;
     std::vector<int> nz;

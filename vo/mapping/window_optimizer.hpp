@@ -56,7 +56,9 @@ struct WindowOptions {
   double image_margin = 3.0;         // pattern centre must project this far inside (pixels)
   bool use_static_stereo = true;     // residuals host keyframe -> same keyframe, other cameras
   bool use_exposure = true;          // exposure-time ratio when both are known
-  bool active_illumination = false;  // host intensity * (d_host / d_target)^2 (lamps on the rig)
+  bool active_illumination = false;  // the rig's lamps: E_t / E_h (Rig::illuminators), or
+                                     // (d_host / d_target)^2 when the rig lists none
+  double white_level = 1e30;         // predictions clip here, as the sensor does
   bool optimize_affine = true;
   double affine_a_sigma = 0.1;       // weak prior a ~ N(0, sigma^2) per keyframe-camera
   double affine_b_sigma = 20.0;      // b ~ N(0, sigma^2) (intensity units)
@@ -94,6 +96,10 @@ struct PhotometricTerm {
   std::array<double, kPatternSize> host_inverse_vignetting{1, 1, 1, 1, 1, 1, 1, 1};  // 1 / V_h[u + o_k]
   const cv::Mat* target_image = nullptr;   // CV_32F
   const cv::Mat* target_vignetting = nullptr;  // V of the target camera (CV_32F); null: V = 1
+  const std::vector<CameraLamp>* host_lamps = nullptr;    // the rig's lamps in the host camera frame
+  const std::vector<CameraLamp>* target_lamps = nullptr;  // ... in the target camera frame (empty or
+                                                          // null: the lamp at the camera centre)
+  double white_level = 1e30;               // predicted intensities clip here
   const Camera* target_camera = nullptr;
   double exposure_ratio = 1.0;             // t_t / t_h
   bool active_illumination = false;
@@ -104,10 +110,11 @@ struct PhotometricTerm {
   bool init(const cv::Mat& host_image, const cv::Mat* host_vignetting, const Camera& host_camera, const Vec2& uv,
             double c);
   // X = R_th f + t_th rho in target camera coordinates. Residuals and, if non-null,
-  // d r / d X (8x3 row-major), d r / d (a_h, b_h), d r / d (a_t, b_t) (8x2 row-major).
+  // d r / d X (8x3 row-major), d r / d rho at fixed X (the lamp model's distances; else 0),
+  // d r / d (a_h, b_h), d r / d (a_t, b_t) (8x2 row-major).
   // False if X does not project inside the target image (with margin).
-  bool evaluate(const Vec3& X, const double* ab_host, const double* ab_target, double* residuals,
-                double* d_r_d_X, double* d_r_d_ab_host, double* d_r_d_ab_target) const;
+  bool evaluate(const Vec3& X, double rho, const double* ab_host, const double* ab_target, double* residuals,
+                double* d_r_d_X, double* d_r_d_rho, double* d_r_d_ab_host, double* d_r_d_ab_target) const;
 };
 
 // Host keyframe pose, target keyframe pose (T_world_body, 7 each), host affine, target affine,
@@ -166,6 +173,7 @@ class WindowOptimizer {
   Rig rig_;
   WindowOptions options_;
   MarginalizationPrior prior_;
+  std::vector<std::vector<CameraLamp>> lamps_;  // the rig's lamps per camera frame (active illumination)
 };
 
 }  // namespace mcvo::vo

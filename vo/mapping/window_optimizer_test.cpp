@@ -178,18 +178,35 @@ cv::Mat cos4_vignetting(const Camera& cam) {
   return v;
 }
 
-// (active illumination, vignetting)
-class JacobianTest : public ::testing::TestWithParam<std::tuple<bool, bool>> {};
+// Illumination of the Jacobian test: none, a lamp at each camera centre, the rig's own lamps.
+enum class Light { kPassive, kLampAtCamera, kRigLamps };
+
+// (illumination, vignetting)
+class JacobianTest : public ::testing::TestWithParam<std::tuple<Light, bool>> {};
 
 TEST_P(JacobianTest, TemporalAndStereoBlocksMatchCentralDifferences) {
-  const auto [active, vignetting] = GetParam();
+  const auto [light, vignetting] = GetParam();
   const SyntheticWindow w = make_window(2);
   const WindowPoint& p = w.points[w.points.size() / 3];  // a kf-0 point of camera 0
   ASSERT_EQ(p.host_keyframe_id, 100);
   const Rig& rig = w.rig;
   PhotometricTerm term;
-  term.active_illumination = active;
+  term.active_illumination = light != Light::kPassive;
   term.margin = 3;
+  // Rig lamps: a spot ahead whose cone edge crosses the view, and a point lamp above.
+  const std::vector<Illuminator> lamps = {
+      {Vec3(0.2, 0.1, 0.3), Vec3(1, 0.2, -0.1).normalized(), 60, std::cos(0.2), std::cos(0.6)},
+      {Vec3(0, 0, 1.0), Vec3::UnitX(), 10, -1, -1}};
+  std::vector<std::vector<CameraLamp>> cam_lamps;
+  for (const auto& c : rig.cameras)
+    cam_lamps.push_back(light == Light::kRigLamps ? lamps_in_camera(lamps, c.T_body_cam.inverse())
+                                                  : std::vector<CameraLamp>{});
+  term.host_lamps = &cam_lamps[p.host_camera];
+  if (light == Light::kRigLamps) {
+    Vec3 f;
+    ASSERT_TRUE(rig.cameras[p.host_camera].camera.unproject(p.uv, &f));
+    ASSERT_GT(lamp_irradiance(cam_lamps[p.host_camera], f / p.rho, Vec3::Zero()), 0.0);  // the point is lit
+  }
   std::vector<cv::Mat> v;
   for (const auto& c : rig.cameras) v.push_back(vignetting ? cos4_vignetting(c.camera) : cv::Mat());
   const auto map = [&](int c) { return vignetting ? &v[c] : nullptr; };
@@ -202,6 +219,7 @@ TEST_P(JacobianTest, TemporalAndStereoBlocksMatchCentralDifferences) {
   // Temporal: host kf 0 cam i -> target kf 1 cam 1, at slightly wrong states.
   term.target_image = &w.keyframes[1].images[1];
   term.target_vignetting = map(1);
+  term.target_lamps = &cam_lamps[1];
   term.target_camera = &rig.cameras[1].camera;
   TemporalCost temporal(term, rig.cameras[p.host_camera].T_body_cam, rig.cameras[1].T_body_cam);
   Vec6 dh, dt;
@@ -215,15 +233,21 @@ TEST_P(JacobianTest, TemporalAndStereoBlocksMatchCentralDifferences) {
   const int j = 1 - p.host_camera;
   term.target_image = &w.keyframes[0].images[j];
   term.target_vignetting = map(j);
+  term.target_lamps = &cam_lamps[j];
   term.target_camera = &rig.cameras[j].camera;
   StereoCost stereo(term, rig.cameras[j].T_body_cam.inverse() * rig.cameras[p.host_camera].T_body_cam);
   expect_jacobians_match(stereo, {{0.05, 3.0}, {-0.1, -2.0}, {p.rho * 0.98}}, 2e-3);
 }
 
 INSTANTIATE_TEST_SUITE_P(Illumination, JacobianTest,
-                         ::testing::Combine(::testing::Values(false, true), ::testing::Values(false, true)),
+                         ::testing::Combine(::testing::Values(Light::kPassive, Light::kLampAtCamera,
+                                                              Light::kRigLamps),
+                                            ::testing::Values(false, true)),
                          [](const auto& info) {
-                           return std::string(std::get<0>(info.param) ? "ActiveLamp" : "Passive") +
+                           const Light l = std::get<0>(info.param);
+                           return std::string(l == Light::kPassive        ? "Passive"
+                                              : l == Light::kLampAtCamera ? "ActiveLamp"
+                                                                          : "RigLamps") +
                                   (std::get<1>(info.param) ? "Vignetted" : "");
                          });
 
