@@ -71,6 +71,24 @@ std::string sensor_yaml(const RigCamera& rc, int index, double rate_hz) {
   return s.str();
 }
 
+// mav0/body.yaml: a note on the body frame and the lamps on the body (mcvo's extension).
+std::string body_yaml(const Rig& rig) {
+  std::ostringstream s;
+  s << "# Body frame: x forward, y left, z up; origin on the ground below the rig centre.\n"
+    << "comment: mcvo vehicle body\n"
+    << "# Lamps on the body (active illumination): position [m] and unit axis in the body frame,\n"
+    << "# radiant intensity on the axis [W/sr], cosines of the full-intensity and zero-intensity\n"
+    << "# half angles (both -1: a point lamp).\n"
+    << "illuminators:" << (rig.illuminators.empty() ? " []" : "") << "\n";
+  for (const Illuminator& l : rig.illuminators)
+    s << "  - position: " << list({l.position_body.x(), l.position_body.y(), l.position_body.z()}) << "\n"
+      << "    axis: " << list({l.axis_body.x(), l.axis_body.y(), l.axis_body.z()}) << "\n"
+      << "    intensity_w_sr: " << exact_number(l.intensity_w_sr) << "\n"
+      << "    cos_inner: " << exact_number(l.cos_inner) << "\n"
+      << "    cos_outer: " << exact_number(l.cos_outer) << "\n";
+  return s.str();
+}
+
 // Kalibr's camchain.yaml (camN: ..., T_cn_cnm1 for N > 0) plus T_body_cam.
 std::string camchain_yaml(const Rig& rig) {
   std::ostringstream s;
@@ -134,6 +152,40 @@ std::vector<double> numbers(const YAML::Node& map, const std::string& key, const
 std::string text_of(const YAML::Node& map, const std::string& key, const std::string& def) {
   const YAML::Node n = map[key];
   return n.IsDefined() && n.IsScalar() ? n.Scalar() : def;
+}
+
+// The lamps of mav0/body.yaml (absent file or key: none).
+std::vector<Illuminator> read_illuminators(const std::string& file) {
+  if (!fs::exists(file)) return {};
+  const YAML::Node y = load_sensor_yaml(file);
+  const YAML::Node list_node = y["illuminators"];
+  if (!list_node.IsDefined() || list_node.IsNull()) return {};
+  if (!list_node.IsSequence())
+    throw InputError(file, key_line(y, "illuminators"), "illuminators", "expected a list of lamps");
+  std::vector<Illuminator> out;
+  for (size_t k = 0; k < list_node.size(); ++k) {
+    const YAML::Node l = list_node[k];
+    const std::string key = "illuminators[" + std::to_string(k) + "]";
+    if (!l.IsMap())
+      throw InputError(file, l.Mark().line + 1, key, "expected a map with position, axis, intensity_w_sr, cos_inner, cos_outer");
+    const auto scalar = [&](const std::string& name) {
+      double v = 0;
+      if (!l[name].IsDefined() || !l[name].IsScalar() || !YAML::convert<double>::decode(l[name], v) || !std::isfinite(v))
+        throw InputError(file, l.Mark().line + 1, key + "." + name, "expected a number");
+      return v;
+    };
+    Illuminator il;
+    const std::vector<double> p = numbers(l, "position", file, 3, 3), a = numbers(l, "axis", file, 3, 3);
+    il.position_body = Vec3(p[0], p[1], p[2]);
+    il.axis_body = Vec3(a[0], a[1], a[2]);
+    if (!(il.axis_body.norm() > 1e-9)) throw InputError(file, l.Mark().line + 1, key + ".axis", "expected a non-zero vector");
+    il.axis_body.normalize();
+    il.intensity_w_sr = scalar("intensity_w_sr");
+    il.cos_inner = scalar("cos_inner");
+    il.cos_outer = scalar("cos_outer");
+    out.push_back(il);
+  }
+  return out;
 }
 
 RigCamera read_sensor(const std::string& file, int index, double* rate_hz, bool* has_partner) {
@@ -299,9 +351,7 @@ void DatasetWriter::finish(const Trajectory& ground_truth, const std::vector<Vec
   }
   fs::create_directories(root / "mav0/state_groundtruth_estimate0");
   write_euroc_groundtruth((root / "mav0/state_groundtruth_estimate0/data.csv").string(), ground_truth, velocities_world);
-  write_file_atomic(root / "mav0/body.yaml",
-                    "# Body frame: x forward, y left, z up; origin on the ground below the rig centre.\n"
-                    "comment: mcvo vehicle body\n");
+  write_file_atomic(root / "mav0/body.yaml", body_yaml(rig_));
   write_tum((root / "groundtruth.tum").string(), ground_truth);
   if (!mocap.empty()) write_tum((root / "mocap.tum").string(), mocap);
   write_file_atomic(root / "camchain.yaml", camchain_yaml(rig_));
@@ -373,6 +423,7 @@ void DatasetReader::open_euroc() {
   // Real EuRoC stereo: two cameras without mcvo's partner key are a stereo pair.
   if (n == 2 && !any_partner) rig_.cameras[0].stereo_partner = 1, rig_.cameras[1].stereo_partner = 0;
   rig_.rate_hz = rate;
+  rig_.illuminators = read_illuminators((root / "mav0/body.yaml").string());
   const std::string rig_err = rig_.check();
   if (!rig_err.empty()) throw InputError((root / "mav0").string(), 0, "", "cameras do not form a rig: " + rig_err);
   const std::string csv0 = (root / cam_dir(0) / "data.csv").string();

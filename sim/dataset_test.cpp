@@ -73,6 +73,8 @@ TEST(Dataset, WriteReadRoundTrip) {
   const fs::path dir = tmp.path() / "seq";
   Rig rig = test_rig();
   rig.cameras[1].photometric = {0.75, 2.2};  // one calibrated camera; the others keep the identity
+  rig.illuminators = {{Vec3(0.4, 0.1, 1.3), Vec3(1, 0, -0.1).normalized(), 60, std::cos(0.5), std::cos(1.0)},
+                      {Vec3(0, 0, 2), Vec3::UnitX(), 5, -1, -1}};
   const Trajectory gt = write_test_dataset(dir, rig);
   for (const char* f : {"mav0/cam0/data.csv", "mav0/cam2/sensor.yaml", "mav0/cam1/exposures.csv", "camchain.yaml",
                         "scenario.yaml", "groundtruth.tum", "mocap.tum", "mav0/state_groundtruth_estimate0/data.csv",
@@ -97,6 +99,15 @@ TEST(Dataset, WriteReadRoundTrip) {
     EXPECT_EQ(b.stereo_partner, a.stereo_partner);
     EXPECT_EQ(b.photometric.vignetting, a.photometric.vignetting) << i;
     EXPECT_EQ(b.photometric.gamma, a.photometric.gamma) << i;
+  }
+  ASSERT_EQ(r->rig().illuminators.size(), 2u);
+  for (size_t k = 0; k < 2; ++k) {
+    const Illuminator &a = rig.illuminators[k], &b = r->rig().illuminators[k];
+    EXPECT_EQ(b.position_body, a.position_body);
+    EXPECT_LT((b.axis_body - a.axis_body).norm(), 1e-15);
+    EXPECT_EQ(b.intensity_w_sr, a.intensity_w_sr);
+    EXPECT_EQ(b.cos_inner, a.cos_inner);
+    EXPECT_EQ(b.cos_outer, a.cos_outer);
   }
   const auto& kb_in = std::get<KannalaBrandt>(rig.cameras[2].camera.model());
   const auto& kb_out = std::get<KannalaBrandt>(r->rig().cameras[2].camera.model());
@@ -188,6 +199,23 @@ TEST(Dataset, BadPhotometricCalibrationNamesFileLineAndKey) {
   bad.replace(bad.find("response_gamma: 1\n"), 18, "response_gamma: fast\n");
   test::write_text(yaml, bad);
   expect_input_error([&] { DatasetReader::open(dir.string()); }, {"cam1/sensor.yaml", "response_gamma", "[0.2, 5]"});
+}
+
+TEST(Dataset, BadIlluminatorsNameFileLineAndKey) {
+  test::TempDir tmp("sim-ds");
+  const fs::path dir = tmp.path() / "seq";
+  write_test_dataset(dir, test_rig(), false);
+  const fs::path yaml = dir / "mav0/body.yaml";
+  EXPECT_NE(test::read_text(yaml).find("illuminators: []"), std::string::npos);
+  EXPECT_TRUE(DatasetReader::open(dir.string())->rig().illuminators.empty());
+  test::write_text(yaml, "comment: x\nilluminators:\n  - position: [0, 0, 1]\n    axis: [1, 0, 0]\n"
+                         "    intensity_w_sr: 5\n    cos_inner: 0.9\n");
+  expect_input_error([&] { DatasetReader::open(dir.string()); }, {"body.yaml:3", "illuminators[0].cos_outer"});
+  test::write_text(yaml, "illuminators:\n  - position: [0, 0]\n    axis: [1, 0, 0]\n");
+  expect_input_error([&] { DatasetReader::open(dir.string()); }, {"body.yaml", "position", "3 numbers"});
+  test::write_text(yaml, "illuminators:\n  - {position: [0, 0, 1], axis: [1, 0, 0], intensity_w_sr: 5, "
+                         "cos_inner: 0.5, cos_outer: 0.9}\n");
+  expect_input_error([&] { DatasetReader::open(dir.string()); }, {"illuminator 0", "cos_outer < cos_inner"});
 }
 
 TEST(Dataset, MismatchedCamerasNameTheFile) {

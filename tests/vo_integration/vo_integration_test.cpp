@@ -80,28 +80,24 @@ Errors run(const std::string& lighting, bool active_illumination, double duratio
   return e;
 }
 
-// Measured with the photometric calibration (vignetting in the residual): day median 5.7 mm /
-// 0.008 deg, 30 of 30 frames tracked (2.3 cm / 0.020 deg and 29 of 30 before, when the natural
-// cos^4 fall-off of the 90-degree cameras was left to the affine brightness parameters).
-TEST(VoIntegration, DayRelativePoseWithGroundTruthDepth) {
-  const Errors e = run("day", false);
+// Measured at the commit that enabled both (320x240, 30 frames, keyframes every ~2 frames):
+// day median 4.1 mm / 0.007 deg, nir 6.0 mm / 0.012 deg, every frame tracked. Before: day
+// 2.3 cm / 0.020 deg (the cameras' cos^4 vignetting left to the affine parameters, a quarter of
+// the points on clipped pixels), nir 0.99 m (the pool of light that moves with the rig, modelled
+// as a lamp at each camera centre, held the estimate at zero motion).
+class RelativePoseWithGroundTruthDepth : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RelativePoseWithGroundTruthDepth, MedianWithinOneCentimetreAndFiveHundredthsOfADegree) {
+  const std::string lighting = GetParam();
+  const Errors e = run(lighting, lighting == "nir");
   EXPECT_EQ(e.tracked, e.frames);
   ASSERT_GE(e.t_m.size(), 5u);
   EXPECT_LT(median(e.t_m), 0.01);
   EXPECT_LT(median(e.r_deg), 0.05);
 }
 
-// DISABLED: not met yet. nir median 0.99 m: the coarse levels lock onto the pool of light that
-// moves with the rig (the residual models the inverse square from the camera centre, not the
-// lamps' positions, cones and the surface cosine). Run with --gtest_also_run_disabled_tests.
-TEST(VoIntegration, DISABLED_NirRelativePoseWithGroundTruthDepth) {
-  const Errors e = run("nir", true);
-  EXPECT_EQ(e.tracked, e.frames);
-  ASSERT_GE(e.t_m.size(), 5u);
-  EXPECT_LT(median(e.t_m), 0.01);
-  EXPECT_LT(median(e.r_deg), 0.05);
-}
-
+INSTANTIATE_TEST_SUITE_P(Lighting, RelativePoseWithGroundTruthDepth, ::testing::Values("day", "nir"),
+                         [](const auto& info) { return info.param; });
 
 // Stereo depth initialisation (the system's path: candidates, then the partner match) on rendered
 // city frames against the renderer's exact depth, every camera with a partner, a few frames of
