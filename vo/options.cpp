@@ -155,7 +155,9 @@ void read_vo_options(ConfigReader& r, VoOptions* o) {
     c.read("calibration", p.calibration,
            "use the cameras' photometric calibration (response, vignetting) where the rig has one");
     c.read("active_illumination", p.active_illumination,
-           "scale host intensity by (d_host/d_target)^2 (lamps on the rig)");
+           "the rig's own light is in the images: the lamps' irradiance ratio E_t/E_h (a lamp at each camera "
+           "centre, (d_host/d_target)^2, when the rig lists none)");
+    c.read("rig_lamps", p.rig_lamps, "lamps listed in the rig's calibration are on (turns active_illumination on)");
     c.finish();
   }
   {

@@ -47,7 +47,9 @@ struct PhotometricOptions {
   bool use_exposure = true;           // exposure-time ratio when both exposures are known
   double white_level = 255.0;         // predicted intensities are clipped here, as the sensor clips
   bool calibration = true;            // use each camera's photometric calibration (response, vignetting)
-  bool active_illumination = false;   // host intensity * (d_host / d_target)^2 (rig lamps)
+  bool active_illumination = false;   // the rig's own light is in the images (also on when
+                                      // rig_lamps and the rig lists lamps)
+  bool rig_lamps = true;               // the rig lists its lamps (Rig::illuminators): model them
   std::string check() const;
 };
 

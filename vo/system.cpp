@@ -44,6 +44,8 @@ VoSystem::VoSystem(const Rig& rig, const VoOptions& options) : rig_(rig), option
   if (!e.empty()) throw std::invalid_argument(e);
   const std::string r = rig.check();
   if (!r.empty()) throw std::invalid_argument(r);
+  // Lamps listed in the rig's calibration are on (the renderer lists them for nir only).
+  if (options_.photometric.rig_lamps && !rig_.illuminators.empty()) options_.photometric.active_illumination = true;
   pyramid_levels_ = options_.pyramid.levels;
   for (const auto& c : rig_.cameras)
     pyramid_levels_ = std::min(pyramid_levels_, options_.pyramid.levels_for(c.camera.width(), c.camera.height(),

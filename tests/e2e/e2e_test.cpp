@@ -57,12 +57,13 @@ TEST_P(EndToEnd, RenderTrackScore) {
 
 INSTANTIATE_TEST_SUITE_P(Lighting, EndToEnd,
                          // Measured at the commit that set them (320x240, 4 s, 80 frames, 24.5 m, every
-                         // frame tracked; the VO repeats bit for bit): day ATE 0.083 m / end-point
-                         // 0.95 % (26 keyframes), nir 0.104 m / 0.74 % (15), unlit 0.067 m / 0.40 % (17).
-                         // The same frames read back from disk (exposure times rounded to text) give
-                         // 0.089 / 0.90, 0.107 / 0.75, 0.068 / 0.40. Thresholds about twice the worst.
-                         ::testing::Values(E2eCase{"day", 0.95, 0.18, 2.0}, E2eCase{"nir", 0.95, 0.22, 1.6},
-                                           E2eCase{"unlit", 0.95, 0.15, 1.0}),
+                         // frame tracked; the VO repeats bit for bit; photometric calibration, rig
+                         // lamps and clipping in the residual): day ATE 0.066 m / end-point 0.67 %
+                         // (25 keyframes), nir 0.089 m / 0.66 % (17), unlit 0.051 m / 0.44 % (18). The
+                         // same frames read back from disk (exposure times rounded to text) give
+                         // 0.066 / 0.68, 0.064 / 0.33, 0.051 / 0.43. Thresholds about twice the worst.
+                         ::testing::Values(E2eCase{"day", 0.95, 0.14, 1.4}, E2eCase{"nir", 0.95, 0.18, 1.4},
+                                           E2eCase{"unlit", 0.95, 0.11, 0.9}),
                          [](const auto& info) { return info.param.lighting; });
 
 }  // namespace

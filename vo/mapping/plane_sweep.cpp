@@ -116,7 +116,7 @@ class Sweeper {
       bool have_prev = false;
       for (int i = 0; i < kSamples; ++i) {
         const double rho = o_.rho_min + (o_.rho_max - o_.rho_min) * i / (kSamples - 1);
-        Vec2 q;
+        Vec2 q = Vec2::Zero();  // project may leave it unset when it fails
         const bool ok = partner_.camera->project(R_ * bearing + t_ * rho, &q);
         if (ok && have_prev) length += (q - prev).norm();
         prev = q;
