@@ -110,6 +110,15 @@ std::vector<double> stereo_depths(const CameraPyramid& host, const Camera& hc, c
 #endif
 }
 
+std::vector<double> partner_stereo_depths(const FramePyramids& frame, const Rig& rig, int cam,
+                                          const std::vector<Vec2>& pixels, const DepthOptions& options) {
+  const int j = rig.cameras[cam].stereo_partner;
+  if (j < 0) return std::vector<double>(pixels.size(), 0.0);
+  const SE3 T_partner_host = rig.cameras[j].T_body_cam.inverse() * rig.cameras[cam].T_body_cam;
+  return stereo_depths(frame.cams[cam], rig.cameras[cam].camera, frame.cams[j], rig.cameras[j].camera, T_partner_host,
+                       pixels, options);
+}
+
 std::vector<double> groundtruth_depths(const ImageF& depth, const Camera& cam, const std::vector<Vec2>& pixels) {
   std::vector<double> out(pixels.size(), 0.0);
   for (size_t i = 0; i < pixels.size(); ++i) {

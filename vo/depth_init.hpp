@@ -18,6 +18,11 @@ std::vector<double> stereo_depths(const CameraPyramid& host, const Camera& host_
                                   const SE3& T_partner_host, const std::vector<Vec2>& pixels,
                                   const DepthOptions& options);
 
+// The same for camera `cam` of a multi-frame against its rig partner (all zero without one): the
+// keyframe's path, one call for the system and its tests.
+std::vector<double> partner_stereo_depths(const FramePyramids& frame, const Rig& rig, int cam,
+                                          const std::vector<Vec2>& pixels, const DepthOptions& options);
+
 // The simple epipolar search (always available; used when vo/mapping is absent).
 std::vector<double> epipolar_search(const cv::Mat& host, const Camera& host_camera, const cv::Mat& partner,
                                     const Camera& partner_camera, const SE3& T_partner_host,

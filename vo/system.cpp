@@ -134,12 +134,7 @@ bool VoSystem::make_keyframe(const MultiFrame& frame, FramePyramids pyr, const S
         normals = groundtruth_normals(*frame.cameras[c].depth_m, cam, px);
       }
     } else {
-      const int j = rig_.cameras[c].stereo_partner;
-      if (j >= 0) {
-        const SE3 T_ph = rig_.cameras[j].T_body_cam.inverse() * rig_.cameras[c].T_body_cam;
-        rho = stereo_depths(kf->pyramids.cams[c], cam, kf->pyramids.cams[j], rig_.cameras[j].camera, T_ph, px,
-                            options_.depth);
-      }
+      rho = partner_stereo_depths(kf->pyramids, rig_, c, px, options_.depth);
     }
     for (size_t i = 0; i < px.size(); ++i) {
       MapPoint p;

@@ -121,13 +121,10 @@ StereoFigures stereo_on_rendered(const std::string& lighting) {
     if (k % 10 != 5) continue;  // frames 5, 15, ...: standstill to moving
     const FramePyramids pyr = build_frame_pyramids(f, rig, levels);
     for (int c = 0; c < rig.size(); ++c) {
-      const int j = rig.cameras[c].stereo_partner;
-      if (j < 0 || !f.cameras[c].depth_m) continue;
+      if (rig.cameras[c].stereo_partner < 0 || !f.cameras[c].depth_m) continue;
       std::vector<Vec2> px;
       for (const auto& cd : select_candidates(pyr.cams[c], o.selection)) px.push_back(cd.u);
-      const SE3 T_ph = rig.cameras[j].T_body_cam.inverse() * rig.cameras[c].T_body_cam;
-      const auto rho = stereo_depths(pyr.cams[c], rig.cameras[c].camera, pyr.cams[j], rig.cameras[j].camera, T_ph,
-                                     px, o.depth);
+      const auto rho = partner_stereo_depths(pyr, rig, c, px, o.depth);
       const auto truth = groundtruth_depths(*f.cameras[c].depth_m, rig.cameras[c].camera, px);
       for (size_t i = 0; i < px.size(); ++i) {
         if (!(truth[i] > 0)) continue;  // no single true depth (edge) or no surface
@@ -158,13 +155,14 @@ TEST_P(StereoOnRendered, InverseDepthAgainstGroundTruth) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Lighting, StereoOnRendered,
-                         // Measured at the commit that added the test (4 frames x 4 cameras, 320x240):
-                         // day 74.6 % accepted, 84.9 % within 5 %, 2.4 % outliers; nir 46.6 %, 86.5 %,
-                         // 0.3 %; unlit 58.3 %, 78.1 %, 1.1 %. Thresholds: about 10 points below the
-                         // share within 5 %, about twice the outlier rate.
-                         ::testing::Values(std::make_tuple(std::string("day"), 0.75, 0.05),
-                                           std::make_tuple(std::string("nir"), 0.76, 0.02),
-                                           std::make_tuple(std::string("unlit"), 0.68, 0.025)),
+                         // Measured (4 frames x 4 cameras, 320x240) after candidates left clipped
+                         // pixels alone: day 75.9 % accepted, 83.1 % within 5 %, 1.9 % outliers; nir
+                         // 43.7 %, 82.7 %, 0.7 %; unlit 50.3 %, 74.8 %, 1.7 % (at the commit that added
+                         // the test: 84.9 / 2.4, 86.5 / 0.3, 78.1 / 1.1). Thresholds: about 10 points
+                         // below the share within 5 %, about twice the outlier rate.
+                         ::testing::Values(std::make_tuple(std::string("day"), 0.73, 0.04),
+                                           std::make_tuple(std::string("nir"), 0.73, 0.015),
+                                           std::make_tuple(std::string("unlit"), 0.65, 0.035)),
                          [](const auto& info) { return std::get<0>(info.param); });
 
 }  // namespace
