@@ -140,6 +140,13 @@ void Tracker::set_reference(const Keyframe& kf) {
     const CameraPyramid& pyr = kf.pyramids.cams[c];
     host_exposure_[c] = pyr.exposure_s;
     const double b_host = c < static_cast<int>(kf.affine.size()) ? kf.affine[c].b : 0.0;
+    // The lamps' irradiance at each point (lamp model only): the same at every level.
+    std::vector<double> irradiance(kf.points[c].size(), 0.0);
+    if (!lamps_[c].empty())
+      for (size_t i = 0; i < kf.points[c].size(); ++i) {
+        const MapPoint& mp = kf.points[c][i];
+        if (mp.active && mp.rho > 0) irradiance[i] = lamp_irradiance(lamps_[c], mp.bearing / mp.rho, mp.normal);
+      }
     for (int l = 0; l < nlev; ++l) {
       const double scale = 1.0 / static_cast<double>(1 << l);
       const cv::Mat& im = pyr.image[l];
@@ -154,7 +161,7 @@ void Tracker::set_reference(const Keyframe& kf) {
         rp.normal = mp.normal;
         if (!lamps_[c].empty()) {
           // Points the lamps do not reach carry no brightness to predict.
-          rp.host_irradiance = lamp_irradiance(lamps_[c], mp.bearing / mp.rho, mp.normal);
+          rp.host_irradiance = irradiance[i];
           if (!(rp.host_irradiance > 0)) continue;
         }
         rp.u = (mp.u.array() + 0.5) * scale - 0.5;
@@ -216,11 +223,11 @@ void Tracker::evaluate(int level, const FramePyramids& target, const TrackState&
     const Camera& cam = tp.camera[level];
     const cv::Mat& im = tp.image[level];
     const SE3& T_bc = rig_.cameras[c].T_body_cam;
+    const TargetPhotometry ph = photometry(c, tp, level);
     Eigen::Matrix<double, 8, 8> Hc = Eigen::Matrix<double, 8, 8>::Zero();
     Eigen::Matrix<double, 8, 1> bc = Eigen::Matrix<double, 8, 1>::Zero();
     for (const RefPoint& p : levels_[level][c]) {
-      if (!evaluate_point(p, T_cam_body_[c], s.T_target_host, T_bc, cam, im, photometry(c, tp, level), s.affine[c],
-                          &pr, build))
+      if (!evaluate_point(p, T_cam_body_[c], s.T_target_host, T_bc, cam, im, ph, s.affine[c], &pr, build))
         continue;
       ++acc->points;
       double ss = 0;
@@ -412,11 +419,12 @@ std::vector<std::vector<bool>> Tracker::outliers(const FramePyramids& target, co
   PointResidual pr;
   for (int c = 0; c < rig_.size(); ++c) {
     const CameraPyramid& tp = target.cams[c];
+    const TargetPhotometry ph = photometry(c, tp, 0);
     for (const RefPoint& p : levels_[0][c]) {
       if (static_cast<int>(out[c].size()) <= p.index) out[c].resize(p.index + 1, false);
       if (uv && static_cast<int>((*uv)[c].size()) <= p.index) (*uv)[c].resize(p.index + 1, nan);
       if (!evaluate_point(p, T_cam_body_[c], s.T_target_host, rig_.cameras[c].T_body_cam, tp.camera[0],
-                          tp.image[0], photometry(c, tp, 0), s.affine[c], &pr, false)) {
+                          tp.image[0], ph, s.affine[c], &pr, false)) {
         out[c][p.index] = true;
         continue;
       }

@@ -171,7 +171,8 @@ void run_vo(const RunArgs& a) {
   nlohmann::json j;
   j["dataset"] = fs::absolute(a.dataset).string();
   j["cameras"] = cams;
-  j["options"] = yaml_to_json(vo::vo_options_to_yaml(options));
+  // The options the system ran with (it turns active illumination on when the rig lists lamps).
+  j["options"] = yaml_to_json(vo::vo_options_to_yaml(system.options()));
   j["config"] = a.config;
   j["overrides"] = a.sets;
   j["counts"] = {{"frames", n},        {"good", good},
