@@ -5,6 +5,15 @@
 
 namespace mcvo::cli {
 
+// Thrown by a callback that has reported its outcome and wants main() to exit with `code`
+// (e.g. `mcvo run` when no frame was tracked, kExitNoPose).
+struct ExitCode {
+  int code;
+};
+
+// `mcvo run`: the run was written, but the VO estimated no pose (every frame lost).
+inline constexpr int kExitNoPose = 3;
+
 // `mcvo scenario check|keys` (sim)
 void register_scenario_commands(CLI::App& app);
 // `mcvo render`, `mcvo bench render` (renderer)

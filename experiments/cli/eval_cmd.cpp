@@ -1,6 +1,7 @@
 // `mcvo eval` (score an estimate against ground truth) and `mcvo gmm` (quality-indicator study).
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -25,7 +26,7 @@ struct EvalArgs {
   std::string align = "se3", assoc = "nearest", segments, delta_unit = "frames";
   int align_first_n = 0, step = 10;
   double max_diff = 0.01, max_gap = 0.1, offset = 0.0, delta = 1.0;
-  bool one_to_one = false, all_pairs = false;
+  bool one_to_one = false, all_pairs = false, force = false;
   std::string per_frame, json, csv, md, plots;
 };
 
@@ -33,8 +34,33 @@ struct GmmArgs {
   std::string frames, test, columns = "num_observations,pos_err_m,rot_err_deg", init = "paper";
   int k = 4, restarts = 5;
   uint64_t seed = 1;
+  bool force = false;
   std::string json, per_frame, plots;
 };
+
+// Every output of `mcvo <command>` checked before any work (docs/experiments.md, "Outputs and
+// --force"): files are new (or --force) and never one of the inputs; the plots folder is new, empty
+// or an earlier plots folder of the command.
+void check_outputs(const std::string& command, const std::vector<std::pair<std::string, std::string>>& files,
+                   const std::string& plots, const std::vector<fs::path>& inputs, bool force) {
+  OutputRules rules;
+  rules.command = command;
+  rules.inputs = inputs;
+  rules.force = force;
+  std::vector<std::pair<std::string, fs::path>> all;
+  for (const auto& [flag, path] : files) {
+    if (path.empty()) continue;
+    rules.flag = flag;
+    check_output_file(path, rules);
+    all.emplace_back(flag, path);
+  }
+  check_distinct_outputs(all);
+  if (!plots.empty()) {
+    rules.flag = "--plots";
+    rules.use = OutputUse::kUpdate;
+    check_output_dir(plots, rules);
+  }
+}
 
 std::vector<std::string> split_commas(const std::string& s) {
   std::vector<std::string> out;
@@ -42,6 +68,8 @@ std::vector<std::string> split_commas(const std::string& s) {
   std::string tok;
   while (std::getline(ss, tok, ',')) {
     if (tok.empty()) throw InputError("", 0, "--columns", "comma-separated column names without empty entries");
+    if (std::find(out.begin(), out.end(), tok) != out.end())
+      throw InputError("", 0, "--columns", "distinct column names; '" + tok + "' is given twice");
     out.push_back(tok);
   }
   return out;
@@ -62,7 +90,15 @@ void make_parent(const std::string& path) {
   if (!p.empty()) fs::create_directories(p);
 }
 
+// The plots folder, marked as this command's (a rerun may write into it again).
+void make_plots_dir(const std::string& plots, const std::string& command) {
+  fs::create_directories(plots);
+  mark_output(plots, command);
+}
+
 void run_eval(const EvalArgs& a) {
+  check_outputs("eval", {{"--json", a.json}, {"--csv", a.csv}, {"--md", a.md}, {"--per-frame", a.per_frame}}, a.plots,
+                {a.files.gt, a.files.est, a.files.frames, a.files.gt_times, a.files.est_times}, a.force);
   EvalOptions o;
   o.assoc.method = parse_assoc_method(a.assoc);
   o.assoc.max_diff_s = a.max_diff;
@@ -102,7 +138,9 @@ void run_eval(const EvalArgs& a) {
     throw InputError(e.file(), e.line(), e.key(),
                      e.expected() + "; pass --allow-duplicate-stamps to keep the first of each");
   }
-  std::cout << summary_text(r);
+  std::cout << summary_text(r, false);
+  // Warnings (no RPE pair, frames.csv from another run, ...) on stderr, where they are seen.
+  for (const std::string& w : r.warnings) std::cerr << "mcvo: warning: " << w << "\n";
   const nlohmann::json j = to_json(r);
   if (!a.json.empty()) {
     make_parent(a.json);
@@ -117,13 +155,16 @@ void run_eval(const EvalArgs& a) {
     write_file_atomic(a.md, markdown_table({{fs::path(a.files.est).filename().string(), j}}));
   }
   std::string per_frame = a.per_frame;
-  if (per_frame.empty() && !a.plots.empty()) per_frame = (fs::path(a.plots) / "per_frame.csv").string();
+  if (per_frame.empty() && !a.plots.empty()) {
+    make_plots_dir(a.plots, "eval");
+    per_frame = (fs::path(a.plots) / "per_frame.csv").string();
+  }
   if (!per_frame.empty()) {
     make_parent(per_frame);
     write_file_atomic(per_frame, r.per_frame.to_csv());
   }
   if (!a.plots.empty()) {
-    fs::create_directories(a.plots);
+    make_plots_dir(a.plots, "eval");
     std::string note;
     const std::string json_path = a.json.empty() ? (fs::path(a.plots) / "eval.json").string() : a.json;
     if (a.json.empty()) write_file_atomic(json_path, j.dump(2) + "\n");
@@ -136,6 +177,7 @@ void run_eval(const EvalArgs& a) {
 }
 
 void run_gmm(const GmmArgs& a) {
+  check_outputs("gmm", {{"--json", a.json}, {"--per-frame", a.per_frame}}, a.plots, {a.frames, a.test}, a.force);
   GmmOptions o;
   o.k = a.k;
   o.init = parse_gmm_init(a.init);
@@ -172,13 +214,16 @@ void run_gmm(const GmmArgs& a) {
     write_file_atomic(a.json, j.dump(2) + "\n");
   }
   std::string per_frame = a.per_frame;
-  if (per_frame.empty() && !a.plots.empty()) per_frame = (fs::path(a.plots) / "gmm_points.csv").string();
+  if (per_frame.empty() && !a.plots.empty()) {
+    make_plots_dir(a.plots, "gmm");
+    per_frame = (fs::path(a.plots) / "gmm_points.csv").string();
+  }
   if (!per_frame.empty()) {
     make_parent(per_frame);
     write_file_atomic(per_frame, st.per_frame_csv);
   }
   if (!a.plots.empty()) {
-    fs::create_directories(a.plots);
+    make_plots_dir(a.plots, "gmm");
     const std::string json_path = a.json.empty() ? (fs::path(a.plots) / "gmm.json").string() : a.json;
     if (a.json.empty()) write_file_atomic(json_path, j.dump(2) + "\n");
     std::string note;
@@ -222,7 +267,8 @@ void register_eval_commands(CLI::App& app) {
   e->add_option("--json", ea->json, "Write the metrics as JSON here");
   e->add_option("--csv", ea->csv, "Write the scalar metrics as a one-row CSV here");
   e->add_option("--md", ea->md, "Write a Markdown summary table here");
-  e->add_option("--plots", ea->plots, "Write PNG plots into this directory");
+  e->add_option("--plots", ea->plots, "Write PNG plots into this directory (new, empty or an earlier eval plots folder)");
+  e->add_flag("--force", ea->force, "Overwrite existing output files (never the inputs)");
   e->callback([ea] { run_eval(*ea); });
 
   auto ga = std::make_shared<GmmArgs>();
@@ -236,7 +282,8 @@ void register_eval_commands(CLI::App& app) {
   g->add_option("--seed", ga->seed, "Random seed")->capture_default_str();
   g->add_option("--json", ga->json, "Write the model and scores as JSON here");
   g->add_option("--per-frame", ga->per_frame, "Write responsibilities, log-likelihood and outlier score per row");
-  g->add_option("--plots", ga->plots, "Write PNG plots into this directory");
+  g->add_option("--plots", ga->plots, "Write PNG plots into this directory (new, empty or an earlier gmm plots folder)");
+  g->add_flag("--force", ga->force, "Overwrite existing output files (never the inputs)");
   g->callback([ga] { run_gmm(*ga); });
 }
 

@@ -11,6 +11,8 @@
 
 #include "core/error.hpp"
 #include "experiments/runner/experiments.hpp"
+#include "renderer/settings.hpp"
+#include "sim/scenario.hpp"
 
 namespace mcvo::cli {
 namespace {
@@ -54,6 +56,7 @@ void register_experiment_commands(CLI::App& app, CLI::App& bench) {
     std::string out, work;
     int jobs = default_jobs();
     bool retry_failed = false;
+    bool force = false;
     std::vector<std::string> set;
     std::string mcvo;
   };
@@ -68,15 +71,25 @@ void register_experiment_commands(CLI::App& app, CLI::App& bench) {
   sweep->add_option("--work", sa->work, "Folder for datasets and runs (default: <mcvo dir>/work/<sweep name>)");
   sweep->add_option("--jobs,-j", sa->jobs, "Jobs running at once")->capture_default_str()->check(CLI::Range(1, 256));
   sweep->add_flag("--retry-failed", sa->retry_failed, "Rerun jobs that failed in an earlier invocation");
+  sweep->add_flag("--force", sa->force,
+                  "Write into an existing --out / --work folder that is not an earlier sweep's (files of the same "
+                  "names are overwritten, nothing is deleted)");
   sweep->add_option("--mcvo", sa->mcvo, "Executable for every step (default: this mcvo)");
   sweep->add_option("--set", sa->set, "Override a key of the sweep file: key=value (YAML value)");
   sweep->callback([sa]() {
     runner::SweepSpec spec = runner::load_sweep(sa->file, sa->set);
+    // Every dataset's scenario as `mcvo render` will load it, before the first job starts.
+    runner::validate_sweep(spec, [](const std::string& file, const std::vector<std::string>& set) {
+      const Scenario s = load_scenario(file, set);
+      (void)renderer::read_render_settings(s);
+      return runner::ScenarioFacts{s.rig.size(), s.mocap.enabled};
+    });
     runner::SweepRunOptions ro;
     ro.out = sa->out;
     ro.work = sa->work;
     ro.jobs = sa->jobs;
     ro.retry_failed = sa->retry_failed;
+    ro.force = sa->force;
     ro.mcvo = sa->mcvo;
     ro.progress = &std::cerr;
     ro.command_line = "mcvo sweep " + sa->file + " --out " + sa->out;
@@ -91,6 +104,7 @@ void register_experiment_commands(CLI::App& app, CLI::App& bench) {
   auto da_out = std::make_shared<std::string>("results/demo");
   auto da_work = std::make_shared<std::string>();
   auto da_mcvo = std::make_shared<std::string>();
+  auto da_force = std::make_shared<bool>(false);
   CLI::App* demo = app.add_subcommand(
       "demo",
       "Render the default scenario (4-camera rig, urban loop) by day, NIR and unlit; run the VO on the full rig "
@@ -102,14 +116,16 @@ void register_experiment_commands(CLI::App& app, CLI::App& bench) {
   demo->add_option("--jobs,-j", da->jobs, "Jobs running at once")->capture_default_str()->check(CLI::Range(1, 256));
   demo->add_option("--set", da->set, "Extra scenario override key=value for every dataset");
   demo->add_option("--mcvo", *da_mcvo, "Executable for every step (default: this mcvo)");
+  demo->add_flag("--force", *da_force, "Write into an existing --out / --work folder that is not an earlier demo's");
   demo->add_option("--scenario", da->scenario, "Scenario file (default experiments/scenarios/default.yaml)");
-  demo->callback([da, da_out, da_work, da_mcvo]() {
+  demo->callback([da, da_out, da_work, da_mcvo, da_force]() {
     da->out = *da_out;
     da->work = *da_work;
     check_or_throw(da->check(), "mcvo demo");
     runner::SweepRunOptions ro;
     ro.out = da->out;
     ro.mcvo = *da_mcvo;
+    ro.force = *da_force;
     ro.progress = &std::cerr;
     ro.command_line = std::string("mcvo demo") + (da->quick ? " --quick" : "") + " --out " + da->out.string();
     const int failed = runner::run_demo(*da, ro);
@@ -123,6 +139,7 @@ void register_experiment_commands(CLI::App& app, CLI::App& bench) {
   auto ba_work = std::make_shared<std::string>();
   auto ba_counts = std::make_shared<std::string>("2,4,6,8,10");
   auto ba_mcvo = std::make_shared<std::string>();
+  auto ba_force = std::make_shared<bool>(false);
   CLI::App* e2e = bench.add_subcommand(
       "e2e", "End-to-end real-time factor and peak memory of `mcvo run` for 2..10 cameras of one surround-5x2 "
              "dataset (runs one at a time); writes e2e.csv and a README with the machine description.");
@@ -131,8 +148,9 @@ void register_experiment_commands(CLI::App& app, CLI::App& bench) {
   e2e->add_option("--cameras", *ba_counts, "Camera counts (first N cameras)")->capture_default_str();
   e2e->add_option("--set", ba->set, "Scenario override key=value");
   e2e->add_option("--mcvo", *ba_mcvo, "Executable for every step (default: this mcvo)");
+  e2e->add_flag("--force", *ba_force, "Write into an existing --out / --work folder that is not an earlier bench e2e's");
   e2e->add_option("--scenario", ba->scenario, "Scenario file (default experiments/scenarios/default.yaml)");
-  e2e->callback([ba, ba_out, ba_work, ba_counts, ba_mcvo]() {
+  e2e->callback([ba, ba_out, ba_work, ba_counts, ba_mcvo, ba_force]() {
     ba->out = *ba_out;
     ba->work = *ba_work;
     ba->camera_counts = parse_counts(*ba_counts);
@@ -140,6 +158,7 @@ void register_experiment_commands(CLI::App& app, CLI::App& bench) {
     runner::SweepRunOptions ro;
     ro.out = ba->out;
     ro.mcvo = *ba_mcvo;
+    ro.force = *ba_force;
     ro.progress = &std::cerr;
     ro.command_line = "mcvo bench e2e --out " + ba->out.string() + " --cameras " + *ba_counts;
     for (const auto& s : ba->set) ro.command_line += " --set " + s;

@@ -2,10 +2,36 @@
 #include <cstdio>
 #include <iostream>
 
+#include <string>
+
 #include "core/error.hpp"
+#include "core/fs.hpp"
 #include "experiments/cli/commands.hpp"
 
+namespace {
+
+// The first word naming no subcommand where one is required, or "". CLI11 itself would answer
+// "A subcommand is required" for `mcvo frobnicate`, which hides the typo.
+std::string unknown_subcommand(CLI::App& app, int argc, char** argv) {
+  CLI::App* current = &app;
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word.empty() || word[0] == '-') return "";
+    if (current->get_require_subcommand_min() == 0) return "";
+    CLI::App* next = nullptr;
+    for (CLI::App* sub : current->get_subcommands([](CLI::App*) { return true; }))
+      if (sub->check_name(word)) next = sub;
+    if (!next) return word;
+    current = next;
+  }
+  return "";
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  // First, before any thread starts: SIGINT/SIGTERM remove partial outputs, then exit 130/143.
+  mcvo::install_signal_cleanup();
   CLI::App app{
       "mcvo: a testbed for multi-camera direct visual odometry by day and at night.\n"
       "Renders synthetic multi-camera datasets, runs the VO on them (or on real EuRoC/KITTI\n"
@@ -23,16 +49,26 @@ int main(int argc, char** argv) {
   // A bench group with nothing registered in it would only confuse --help.
   if (bench->get_subcommands([](CLI::App*) { return true; }).empty()) app.remove_subcommand(bench);
 
+  if (const std::string word = unknown_subcommand(app, argc, argv); !word.empty()) {
+    std::cerr << "mcvo: error: unknown subcommand '" << word << "' (mcvo --help lists them)\n";
+    return mcvo::kExitInputError;
+  }
+  int code = 0;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : mcvo::kExitInputError;
+    code = app.exit(e) == 0 ? 0 : mcvo::kExitInputError;
   } catch (const mcvo::InputError& e) {
+    mcvo::wait_for_signal_cleanup();  // an error caused by the cleanup itself is not the story
     std::cerr << "mcvo: error: " << e.what() << "\n";
-    return mcvo::kExitInputError;
+    code = mcvo::kExitInputError;
+  } catch (const mcvo::cli::ExitCode& e) {
+    code = e.code;
   } catch (const std::exception& e) {
+    mcvo::wait_for_signal_cleanup();
     std::cerr << "mcvo: internal error: " << e.what() << "\n";
-    return 1;
+    code = 1;
   }
-  return 0;
+  mcvo::wait_for_signal_cleanup();
+  return code;
 }

@@ -13,8 +13,11 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "core/config.hpp"
 #include "core/error.hpp"
+#include "core/fs.hpp"
 #include "experiments/cli/commands.hpp"
 #include "renderer/stream.hpp"
 #include "sim/dataset.hpp"
@@ -31,9 +34,16 @@ struct RenderArgs {
   std::string scenario;
   std::string out;
   std::vector<std::string> sets;
-  int threads = -1;
+  int threads = -1;  // -1: render.threads of the scenario
   bool print_keys = false;
+  bool force = false;
 };
+
+// --threads given by the user must be >= 0 (-1 is only the "not given" default).
+void check_threads(const CLI::Option* opt, int threads) {
+  if (opt->count() > 0 && threads < 0)
+    throw InputError("--threads", 0, "--threads", "an integer >= 0 (0 = all cores), got " + std::to_string(threads));
+}
 
 struct BenchArgs {
   std::string scenario;
@@ -43,6 +53,7 @@ struct BenchArgs {
   int repeats = 3;         // full/bare measurements in this run (medians reported)
   bool core_only = false;  // only the full/bare comparison (quick, for profiling)
   std::string out;  // optional markdown report
+  bool force = false;
 };
 
 // Progress on a terminal: a bar rewritten in place; otherwise plain lines every ~10 %.
@@ -80,6 +91,14 @@ void run_render(const RenderArgs& a) {
     return;
   }
   if (a.out.empty()) throw InputError("--out", 0, "--out", "an output directory");
+  // Before the scene is built or a frame rendered: the output path must be new or an earlier
+  // `mcvo render` output (with --force), never the folder holding the scenario.
+  OutputRules rules;
+  rules.flag = "--out";
+  rules.command = "render";
+  rules.inputs = {a.scenario};
+  rules.force = a.force;
+  check_output_dir(a.out, rules);
   const Scenario sc = load_scenario(a.scenario, a.sets);
   renderer::StreamOptions so;
   so.threads = a.threads;
@@ -97,7 +116,17 @@ void run_render(const RenderArgs& a) {
     writer.write_frame(frame);
     progress.update(++done);
   }
+  // Which SIMD paths made the images (renderer bytes differ between Embree ISAs in the last bits).
+  const renderer::IsaChoice& isa = stream.renderer().isa();
+  const nlohmann::json render_info = {{"embree_isa", isa.embree},
+                                      {"embree_isa_source", isa.embree_source},
+                                      {"shading_isa", isa.shading},
+                                      {"shading_isa_source", isa.shading_source},
+                                      {"cpu_best_isa", renderer::cpu_best_isa()},
+                                      {"cpu", renderer::cpu_model_name()}};
+  write_file_atomic(writer.staging_path() / "render.json", render_info.dump(2) + "\n");
   const Trajectory mocap = simulate_mocap(stream.trajectory(), sc.mocap, sc.duration_ns(), sc.seed);
+  mark_output(writer.staging_path(), "render");
   writer.finish(stream.ground_truth(), stream.velocities_world(), mocap);
   std::cerr << "render: wrote " << writer.final_path().string() << "\n";
 }
@@ -149,6 +178,14 @@ Timing time_pipeline(const Scenario& sc, int frames, int threads, const std::vec
 }
 
 void run_bench(const BenchArgs& a) {
+  if (!a.out.empty()) {
+    OutputRules rules;
+    rules.flag = "--out";
+    rules.command = "bench render";
+    rules.inputs = {a.scenario};
+    rules.force = a.force;
+    check_output_file(a.out, rules);
+  }
   std::vector<std::string> sets = {"rig.width=640", "rig.height=480", "lighting=day", "duration_s=60"};
   sets.insert(sets.end(), a.sets.begin(), a.sets.end());
   const Scenario sc = load_scenario(a.scenario, sets);
@@ -240,6 +277,7 @@ void run_bench(const BenchArgs& a) {
                 sc.file.c_str(), sc.rig.size(), sc.rig.cameras[0].camera.width(), sc.rig.cameras[0].camera.height(),
                 a.threads > 0 ? a.threads : static_cast<int>(hw), hw);
   rep << buf;
+  rep << "CPU " << renderer::cpu_model_name() << "; " << stream.renderer().isa().summary() << "\n\n";
   rep << "| figure | value |\n|---|---|\n";
   auto row = [&](const char* name, const char* fmt, double v) {
     char val[100];
@@ -263,10 +301,7 @@ void run_bench(const BenchArgs& a) {
   row("peak RSS before the 10-camera rig (MB)", "%.0f", rss_before_10 / 1024.0);
   row("peak RSS with the 10-camera rig (MB)", "%.0f", rss_10 / 1024.0);
   std::cout << rep.str();
-  if (!a.out.empty()) {
-    std::ofstream o(a.out);
-    o << rep.str();
-  }
+  if (!a.out.empty()) write_file_atomic(a.out, rep.str());
 }
 
 }  // namespace
@@ -275,22 +310,30 @@ void register_render_commands(CLI::App& app, CLI::App& bench) {
   auto ra = std::make_shared<RenderArgs>();
   CLI::App* r = app.add_subcommand("render", "Render a scenario into a dataset (EuRoC layout, N cameras)");
   r->add_option("scenario", ra->scenario, "scenario YAML file (\"\" for the built-in defaults)");
-  r->add_option("--out", ra->out, "output dataset directory (written atomically)");
+  r->add_option("--out", ra->out, "output dataset directory (written atomically; a new path, see --force)");
+  r->add_flag("--force", ra->force, "replace an earlier `mcvo render` dataset at --out");
   r->add_option("--set", ra->sets, "override a key: --set render.spp=4 (repeatable)");
-  r->add_option("--threads", ra->threads, "render threads (0 = all cores; images do not depend on it)");
+  CLI::Option* threads = r->add_option("--threads", ra->threads, "render threads (0 = all cores; images do not depend on it)");
   r->add_flag("--print-keys", ra->print_keys, "print the renderer's keys as a Markdown table and exit");
-  r->callback([ra] { run_render(*ra); });
+  r->callback([ra, threads] {
+    check_threads(threads, ra->threads);
+    run_render(*ra);
+  });
 
   auto ba = std::make_shared<BenchArgs>();
   CLI::App* b = bench.add_subcommand("render", "Renderer throughput: pipeline vs bare Embree traversal, spp, blur, RSS");
   b->add_option("--scenario", ba->scenario, "scenario (default: built-in; rig forced to 640x480, lighting day)");
   b->add_option("--set", ba->sets, "override a key (repeatable)");
   b->add_option("--frames", ba->frames, "multi-frames timed (after one warm-up frame)");
-  b->add_option("--threads", ba->threads, "render threads (0 = all cores)");
+  CLI::Option* bthreads = b->add_option("--threads", ba->threads, "render threads (0 = all cores)");
   b->add_option("--repeats", ba->repeats, "full/bare measurements on successive frames (medians reported)");
   b->add_flag("--core-only", ba->core_only, "only the full pipeline vs bare traversal comparison");
-  b->add_option("--out", ba->out, "also write the report (Markdown) to this file");
-  b->callback([ba] { run_bench(*ba); });
+  b->add_option("--out", ba->out, "also write the report (Markdown) to this file (a new file, see --force)");
+  b->add_flag("--force", ba->force, "overwrite an existing file at --out");
+  b->callback([ba, bthreads] {
+    check_threads(bthreads, ba->threads);
+    run_bench(*ba);
+  });
 }
 
 }  // namespace mcvo::cli

@@ -17,6 +17,7 @@
 #include "core/fs.hpp"
 #include "core/trajectory_io.hpp"
 #include "experiments/cli/commands.hpp"
+#include "renderer/isa.hpp"
 #include "sim/dataset.hpp"
 #include "vo/options.hpp"
 #include "vo/run_output.hpp"
@@ -102,11 +103,50 @@ struct RunArgs {
   std::string dataset, out, config, cameras, overlays;
   std::vector<std::string> sets;
   int overlay_every = 10;
-  int max_frames = -1;
+  int max_frames = -1;          // -1: every frame
+  bool max_frames_given = false;
   bool quiet = false;
+  bool force = false;
 };
 
+// Frames lost above this fraction earn a warning (stderr and run.json "warnings").
+constexpr double kLostWarningFraction = 0.10;
+
+// Refuses, before any work, output paths that would delete or overwrite what this run did not
+// make, or its inputs (docs/experiments.md, "Outputs and --force").
+void check_run_outputs(const RunArgs& a) {
+  OutputRules rules;
+  rules.command = "run";
+  rules.inputs = {a.dataset, a.config};
+  rules.force = a.force;
+  rules.flag = "--out";
+  check_output_dir(a.out, rules);
+  if (!a.overlays.empty()) {
+    rules.flag = "--overlays";
+    check_output_dir(a.overlays, rules);
+    check_distinct_outputs({{"--out", a.out}, {"--overlays", a.overlays}});
+  }
+}
+
+// The most frequent failure reason among the lost frames ("" when none was given).
+std::string main_failure(const std::vector<vo::FrameStatus>& statuses) {
+  std::vector<std::pair<std::string, int>> counts;
+  for (const auto& s : statuses) {
+    if (s.quality != vo::Quality::kLost || s.failure.empty()) continue;
+    auto it = std::find_if(counts.begin(), counts.end(), [&](const auto& c) { return c.first == s.failure; });
+    if (it == counts.end()) counts.emplace_back(s.failure, 1);
+    else ++it->second;
+  }
+  if (counts.empty()) return "";
+  return std::max_element(counts.begin(), counts.end(), [](const auto& x, const auto& y) { return x.second < y.second; })
+      ->first;
+}
+
 void run_vo(const RunArgs& a) {
+  if (a.max_frames_given && a.max_frames < 1)
+    throw InputError("--max-frames", 0, "--max-frames", "an integer >= 1, got " + std::to_string(a.max_frames));
+  if (a.overlay_every < 1) throw InputError("--overlay-every", 0, std::to_string(a.overlay_every), "an integer >= 1");
+  check_run_outputs(a);
   const vo::VoOptions options = vo::load_vo_options(a.config, a.sets);
   auto reader = DatasetReader::open(a.dataset);
   Rig rig = reader->rig();
@@ -116,11 +156,10 @@ void run_vo(const RunArgs& a) {
     cams = parse_cameras(a.cameras, rig.size());
     rig = rig.subset(cams);
   }
-  if (a.overlay_every < 1) throw InputError("--overlay-every", 0, std::to_string(a.overlay_every), "an integer >= 1");
   vo::VoSystem system(rig, options);
-  StagedDirectory out(a.out);
+  StagedDirectory out(a.out, "run");
   std::unique_ptr<StagedDirectory> overlays;
-  if (!a.overlays.empty()) overlays = std::make_unique<StagedDirectory>(a.overlays);
+  if (!a.overlays.empty()) overlays = std::make_unique<StagedDirectory>(a.overlays, "run");
 
   const auto t0 = Clock::now();
   MultiFrame frame;
@@ -188,6 +227,26 @@ void run_vo(const RunArgs& a) {
   j["wall_s"] = wall;
   j["realtime_factor"] = wall > 0 ? duration / wall : 0.0;
   j["peak_rss_mib"] = vo::peak_rss_mib();
+  j["simd"] = {{"vo_compiled_isa", renderer::compiled_baseline_isa()},
+               {"cpu_best_isa", renderer::cpu_best_isa()},
+               {"cpu", renderer::cpu_model_name()}};
+  const int tracked = good + bad;
+  std::vector<std::string> warnings;
+  std::string no_pose_reason;
+  if (tracked == 0) {
+    const std::string why = main_failure(sts);
+    no_pose_reason = n == 0 ? "the dataset has no frames"
+                            : "every one of the " + std::to_string(n) + " frames was lost" +
+                                  (why.empty() ? std::string() : " (mostly: " + why + ")");
+    warnings.push_back("no pose estimated: " + no_pose_reason);
+  } else if (lost > kLostWarningFraction * n) {
+    char pct[32];
+    std::snprintf(pct, sizeof pct, "%.0f", 100.0 * lost / n);
+    const std::string why = main_failure(sts);
+    warnings.push_back(std::to_string(lost) + " of " + std::to_string(n) + " frames (" + pct + " %) lost" +
+                       (why.empty() ? std::string() : " (mostly: " + why + ")"));
+  }
+  j["warnings"] = warnings;
   j["trajectory_note"] =
       "trajectory.tum holds T_world_body of every tracked (good or bad) frame; lost frames are omitted. "
       "After a reset a new segment starts (frames.csv column segment; trajectory_segment<k>.tum) whose "
@@ -199,6 +258,12 @@ void run_vo(const RunArgs& a) {
             << kfs << " keyframes, " << system.num_resets() << " resets; track " << ts.mean << " ms mean, "
             << ts.p95 << " ms p95; realtime factor " << (wall > 0 ? duration / wall : 0.0) << " -> " << a.out
             << "\n";
+  for (const auto& w : warnings)
+    if (tracked > 0) std::cerr << "mcvo run: warning: " << w << "\n";
+  if (tracked == 0) {
+    std::cerr << "mcvo run: no pose estimated: " << no_pose_reason << " (exit " << kExitNoPose << ")\n";
+    throw ExitCode{kExitNoPose};
+  }
 }
 
 struct BenchArgs {
@@ -277,15 +342,26 @@ void register_run_commands(CLI::App& app, CLI::App& bench) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* run = app.add_subcommand("run", "Run the multi-camera VO on a dataset (EuRoC layout or KITTI)");
   run->add_option("dataset", args->dataset, "Dataset folder (mcvo render output, EuRoC or KITTI)")->required();
-  run->add_option("--out", args->out, "Output folder: trajectory.tum, frames.csv, run.json")->required();
+  run->add_option("--out", args->out,
+                  "Output folder: trajectory.tum, frames.csv, run.json (a new path; see --force)")
+      ->required();
+  run->add_flag("--force", args->force, "Replace an earlier `mcvo run` output at --out / --overlays");
   run->add_option("--config", args->config, "vo.yaml with option overrides (experiments/configs/vo.yaml)");
   run->add_option("--cameras", args->cameras, "Subset of the rig, e.g. 0,1 (default: all)");
   run->add_option("--set", args->sets, "Override an option, e.g. --set tracker.min_inliers=80");
   run->add_option("--overlays", args->overlays, "Folder for PNG overlays of the active points");
   run->add_option("--overlay-every", args->overlay_every, "Write overlays every K-th frame (default 10)");
-  run->add_option("--max-frames", args->max_frames, "Stop after this many frames");
+  CLI::Option* max_frames = run->add_option("--max-frames", args->max_frames, "Stop after this many frames (>= 1)");
   run->add_flag("--quiet", args->quiet, "No per-frame progress on stderr");
-  run->callback([args] { run_vo(*args); });
+  run->footer(
+      "Exit codes: 0 run written; 2 bad input or output path (nothing written); 3 run written but no pose "
+      "estimated (every frame lost: the reason is printed and in run.json \"warnings\"); 1 internal error; "
+      "130 / 143 interrupted by SIGINT / SIGTERM (partial output removed). More than 10 % of frames lost: "
+      "a warning on stderr and in run.json \"warnings\".");
+  run->callback([args, max_frames] {
+    args->max_frames_given = max_frames->count() > 0;
+    run_vo(*args);
+  });
 
   auto bargs = std::make_shared<BenchArgs>();
   CLI::App* bt = bench.add_subcommand(

@@ -62,13 +62,42 @@ std::string default_scenario(const std::string& given) {
   return (source_dir() / rel).string();
 }
 
+fs::path work_folder(const SweepSpec& spec, const SweepRunOptions& options) {
+  return options.work.empty() ? default_work(resolve_mcvo(options), spec.name) : options.work;
+}
+
+// Before the first job: the results folder must be new, empty or an earlier output of the same
+// command (it is updated in place, so a rerun resumes), and so must the work folder; neither may be
+// or lie inside an input. Both are then marked as this command's. Results folders made before
+// markers existed are recognised by the files the command writes.
+void prepare_output_folders(const SweepSpec& spec, const SweepRunOptions& options, const fs::path& work) {
+  OutputRules rules;
+  rules.command = options.command;
+  rules.force = options.force;
+  rules.use = OutputUse::kUpdate;
+  if (!spec.file.empty() && spec.file.front() != '<') rules.inputs.push_back(spec.file);
+  if (!spec.scenario.empty()) rules.inputs.push_back(spec.scenario);
+  rules.flag = "--out";
+  rules.legacy_files = options.command == "bench-e2e" ? std::vector<std::string>{"e2e.csv"}
+                                                     : std::vector<std::string>{"sweep.json", "summary.csv"};
+  check_output_dir(options.out, rules);
+  rules.flag = "--work";
+  rules.legacy_files = {"datasets", "runs"};
+  check_output_dir(work, rules);
+  check_distinct_outputs({{"--out", options.out}, {"--work", work}});
+  fs::create_directories(options.out);
+  mark_output(options.out, options.command);
+  fs::create_directories(work);
+  mark_output(work, options.command);
+}
+
 // Runs the jobs of a sweep and gathers the rows; writes nothing into out.
 SweepResult execute_sweep(const SweepSpec& spec, const SweepRunOptions& options) {
   if (const auto err = options.check(); !err.empty()) throw std::invalid_argument(err);
   const auto start = std::chrono::steady_clock::now();
   SweepResult res;
   res.layout.mcvo = resolve_mcvo(options);
-  res.layout.work = options.work.empty() ? default_work(res.layout.mcvo, spec.name) : options.work;
+  res.layout.work = work_folder(spec, options);
   fs::create_directories(res.layout.work);
   const SweepGrid grid = expand_grid(spec);
   const auto jobs = make_jobs(spec, grid, res.layout);
@@ -335,6 +364,8 @@ Report sweep_report(const SweepSpec& spec, const SweepResult& res, const SweepRu
 }
 
 SweepResult run_sweep(const SweepSpec& spec, const SweepRunOptions& options) {
+  if (const auto err = options.check(); !err.empty()) throw std::invalid_argument(err);
+  prepare_output_folders(spec, options, work_folder(spec, options));
   SweepResult res = execute_sweep(spec, options);
   fs::create_directories(options.out);
   write_file_atomic(options.out / "summary.csv", to_csv(res.summary));
@@ -381,6 +412,7 @@ int run_demo(const DemoOptions& o, const SweepRunOptions& base) {
   SweepRunOptions ro = base;
   ro.out = o.out;
   ro.jobs = o.jobs;
+  ro.command = "demo";
   const SweepSpec spec = demo_spec(o);
   if (o.work.empty()) {
     ro.work = default_work(resolve_mcvo(ro), o.quick ? "demo-quick" : "demo");
@@ -436,8 +468,16 @@ int run_bench_e2e(const BenchOptions& o, const SweepRunOptions& base) {
   ro.jobs = 1;  // timings only mean something with nothing else running
   const SweepSpec spec = bench_spec(o);
   ro.work = o.work.empty() ? default_work(resolve_mcvo(ro), "bench-e2e") : o.work;
-  // Keep the rendered dataset, always re-measure the runs.
-  fs::remove_all(ro.work / "runs");
+  ro.command = "bench-e2e";
+  prepare_output_folders(spec, ro, ro.work);
+  // Keep the rendered dataset, always re-measure the runs: remove the run jobs (folders with a
+  // job record, or staging folders), never anything else.
+  if (fs::is_directory(ro.work / "runs")) {
+    for (const auto& e : fs::directory_iterator(ro.work / "runs")) {
+      if (read_job_record(e.path()) || e.path().filename().string().find(".tmp-") != std::string::npos)
+        fs::remove_all(e.path());
+    }
+  }
   auto loadavg = [] {
     std::ifstream f("/proc/loadavg");
     std::string a, b, c;

@@ -23,6 +23,10 @@ struct SweepRunOptions {
   std::filesystem::path plot_script;        // "" = experiments/report/plot_sweep.py in the source tree
   std::string command_line;                 // recorded in the report
   std::ostream* progress = nullptr;
+  // The command whose output marker the results and work folders carry ("sweep", "demo",
+  // "bench-e2e"); an existing folder of another kind is refused unless force.
+  std::string command = "sweep";
+  bool force = false;
   std::string check() const;
 };
 

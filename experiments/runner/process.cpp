@@ -12,6 +12,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "core/fs.hpp"
+
 namespace mcvo::runner {
 
 ProcessResult run_process(const std::vector<std::string>& argv, const std::filesystem::path& log_path) {
@@ -34,6 +36,7 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::files
     throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
   }
   if (pid == 0) {
+    mcvo::unblock_cleanup_signals();  // the parent blocks them for its signal thread; exec keeps the mask
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::getppid() != parent) ::_exit(127);  // parent already gone
     if (null_fd >= 0) ::dup2(null_fd, STDIN_FILENO);
