@@ -43,6 +43,21 @@ function(mcvo_add_test target)
                        PROPERTIES TIMEOUT 600)
 endfunction()
 
+# libFuzzer targets (tests/fuzz, clang only, own build folder: scripts/fuzz). Only the libraries the
+# parsers live in are configured, instrumented, and built; no unit tests, renderer or VO.
+option(MCVO_FUZZ "Build the libFuzzer targets in tests/fuzz (clang++; see tests/fuzz/README.md)" OFF)
+if(MCVO_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+  function(mcvo_add_test target)
+  endfunction()
+  foreach(dir core sim experiments/harness experiments/runner tests/fuzz)
+    add_subdirectory(${dir})
+  endforeach()
+  return()
+endif()
+
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(scenes)

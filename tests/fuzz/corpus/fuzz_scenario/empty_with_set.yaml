@@ -1,0 +1,4 @@
+%%
+seed=7
+trajectory.preset=slalom
+rig.width=320

@@ -1,0 +1,3 @@
+# Like default.yaml, at night, lit only by the vehicle's near-infrared lamps.
+duration_s: 20
+lighting: nir

@@ -1,0 +1,33 @@
+# The paper-style comparison (after Liu et al., IROS 2018): five scenarios, each driven with one
+# stereo pair (cameras 0, 1: the front pair) and with the full surround-5x2 rig (5 pairs) on
+# the same images. One table (t_err, r_err, ATE, success, resets, RTF) and plots:
+#   mcvo sweep experiments/paper/paper.yaml --out results/paper --jobs 2
+# See README.md beside this file for the scenario definitions and the reading.
+name: paper
+scenario: ../scenarios/default.yaml
+set:
+  - rig.preset=surround-5x2
+  - rig.width=320
+  - rig.height=240
+  - trajectory.preset=loop
+  - seed=1
+scenarios:
+  - name: day-slow
+    set: [lighting=day, trajectory.speed_mps=5, duration_s=20]
+  - name: day-fast-long
+    set: [lighting=day, trajectory.speed_mps=15, duration_s=40]
+  - name: nir
+    set: [lighting=nir, trajectory.speed_mps=10, duration_s=20]
+  - name: nir-fast
+    set: [lighting=nir, trajectory.speed_mps=15, duration_s=20]
+  - name: unlit
+    set: [lighting=unlit, trajectory.speed_mps=10, duration_s=20]
+cameras:
+  - {name: stereo, cameras: [0, 1]}
+  - {name: full, cameras: all}
+evals:
+  - {name: gt, align: se3, assoc: nearest, plots: true}
+plot:
+  x: scenario
+  group: camera_set
+  metrics: [success_rate, kitti_t_err_pct, kitti_r_err_deg_per_m, ate_trans_rmse_m, realtime_factor]
