@@ -29,4 +29,9 @@ endif()
 
 mcvo_add_test(mcvo_vo_tests PREFIX vo.
   SOURCES options_test.cpp pyramid_test.cpp selection_test.cpp tracker_test.cpp system_test.cpp
+          local_mapper_test.cpp
   LIBS mcvo::vo)
+
+# Memory over a long run on the synthetic world (docs/robustness.md); not a test, a measurement.
+add_executable(mcvo_vo_soak tools/soak_main.cpp)
+target_link_libraries(mcvo_vo_soak PRIVATE mcvo::vo mcvo_warnings)

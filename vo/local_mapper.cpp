@@ -1,6 +1,7 @@
 #include "vo/local_mapper.hpp"
 
 #include <chrono>
+#include <climits>
 #include <cmath>
 
 #ifdef MCVO_VO_HAVE_WINDOW_OPTIMIZER
@@ -14,14 +15,16 @@ struct LocalMapper::State {
   std::unique_ptr<WindowOptimizer> optimizer;
   std::vector<WindowKeyframe> keyframes;
   std::vector<WindowPoint> points;
-  // Which keyframe point each window point is: (host keyframe id, camera, index).
-  std::map<std::tuple<int64_t, int, int, int>, int> index_of;  // (kf, cam, x*8, y*8) -> point index
+  // Which keyframe point each window point is: (host keyframe id, camera, x*8, y*8) -> index in
+  // Keyframe::points[camera]. Entries of a keyframe are erased when it is marginalised (its
+  // points leave the window with it), so the map holds at most the window's points.
+  std::map<std::tuple<int64_t, int, int, int>, int> index_of;
 #endif
   int64_t sequence = 0;
 };
 
-LocalMapper::LocalMapper(const Rig& rig, const VoOptions& options)
-    : rig_(rig), options_(options), state_(std::make_unique<State>()) {
+LocalMapper::LocalMapper(const Rig& rig, const VoOptions& options, StepHook before_step)
+    : rig_(rig), options_(options), state_(std::make_unique<State>()), before_step_(std::move(before_step)) {
 #ifdef MCVO_VO_HAVE_WINDOW_OPTIMIZER
   WindowOptions wo;
   wo.max_iterations = options.mapper.iterations;
@@ -37,6 +40,8 @@ LocalMapper::LocalMapper(const Rig& rig, const VoOptions& options)
   if (options_.mapper.threaded) thread_ = std::thread([this] { worker(); });
 }
 
+// A worker error nobody asked for after it happened stays unreported here: destructors must not
+// throw, and VoSystem::finish() (wait()) is where a caller collects it.
 LocalMapper::~LocalMapper() {
   if (thread_.joinable()) {
     {
@@ -56,13 +61,39 @@ bool LocalMapper::optimizer_available() const {
 #endif
 }
 
+int LocalMapper::runs() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return runs_;
+}
+
+double LocalMapper::total_ms() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return total_ms_;
+}
+
+std::size_t LocalMapper::remembered_points() const {
+#ifdef MCVO_VO_HAVE_WINDOW_OPTIMIZER
+  return state_->index_of.size();
+#else
+  return 0;
+#endif
+}
+
 namespace {
 std::tuple<int64_t, int, int, int> point_key(int64_t kf, int cam, const Vec2& u) {
   return {kf, cam, static_cast<int>(std::lround(u.x() * 8)), static_cast<int>(std::lround(u.y() * 8))};
 }
+
+// Erases every entry of keyframe `kf` (the keys start with the keyframe id).
+template <class Map>
+void forget_keyframe(int64_t kf, Map* index_of) {
+  index_of->erase(index_of->lower_bound({kf, INT_MIN, INT_MIN, INT_MIN}),
+                  index_of->lower_bound({kf + 1, INT_MIN, INT_MIN, INT_MIN}));
+}
 }  // namespace
 
 void LocalMapper::run(const Job& job) {
+  if (!job.reset && before_step_) before_step_(job.kf);
   MapperUpdate up;
   const auto t0 = std::chrono::steady_clock::now();
 #ifdef MCVO_VO_HAVE_WINDOW_OPTIMIZER
@@ -115,7 +146,9 @@ void LocalMapper::run(const Job& job) {
     up.active_points = sum.active_points;
   }
   while (static_cast<int>(s.keyframes.size()) > options_.mapper.window - 1) {
-    s.optimizer->marginalize(s.keyframes.front().id, s.keyframes, s.points);
+    const int64_t leaving = s.keyframes.front().id;
+    s.optimizer->marginalize(leaving, s.keyframes, s.points);  // erases its keyframe and points
+    forget_keyframe(leaving, &s.index_of);
   }
 #else
   (void)job;
@@ -139,13 +172,38 @@ void LocalMapper::worker() {
       queue_.pop_front();
       busy_ = true;
     }
-    run(job);
+    std::exception_ptr error;
+    try {
+      run(job);
+    } catch (...) {
+      error = std::current_exception();
+    }
     {
       std::lock_guard<std::mutex> lock(mutex_);
       busy_ = false;
+      if (error) {
+        // The window state may be half updated: stop here, drop what is queued, and leave the
+        // exception for the caller's next call.
+        worker_error_ = error;
+        queue_.clear();
+      }
     }
     done_cv_.notify_all();
+    if (error) return;
   }
+}
+
+void LocalMapper::rethrow_worker_error() const {
+  if (worker_error_) std::rethrow_exception(worker_error_);
+}
+
+void LocalMapper::enqueue(Job job) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    rethrow_worker_error();
+    queue_.push_back(std::move(job));
+  }
+  cv_.notify_all();
 }
 
 void LocalMapper::add_keyframe(const Keyframe& kf) {
@@ -155,11 +213,7 @@ void LocalMapper::add_keyframe(const Keyframe& kf) {
     run(job);
     return;
   }
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    queue_.push_back(std::move(job));
-  }
-  cv_.notify_all();
+  enqueue(std::move(job));
 }
 
 void LocalMapper::reset() {
@@ -169,21 +223,19 @@ void LocalMapper::reset() {
     run(job);
     return;
   }
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    queue_.push_back(std::move(job));
-  }
-  cv_.notify_all();
+  enqueue(std::move(job));
 }
 
 void LocalMapper::wait() {
   if (!thread_.joinable()) return;
   std::unique_lock<std::mutex> lock(mutex_);
-  done_cv_.wait(lock, [&] { return queue_.empty() && !busy_; });
+  done_cv_.wait(lock, [&] { return worker_error_ || (queue_.empty() && !busy_); });
+  rethrow_worker_error();
 }
 
 bool LocalMapper::latest(int64_t after, MapperUpdate* out) {
   std::lock_guard<std::mutex> lock(mutex_);
+  rethrow_worker_error();
   if (latest_.sequence <= after) return false;
   *out = latest_;
   return true;

@@ -4,9 +4,17 @@
 // returns refined keyframe poses, affine parameters and point depths. Runs inline (default,
 // bit-identical repeats) or in its own thread (mapper.threaded). Without vo/mapping built, it
 // keeps the keyframes unchanged (depths stay those of the stereo initialisation).
+//
+// Errors: inline, an exception of a window step reaches the caller of add_keyframe directly. In
+// its own thread, the first exception stops the worker (queued keyframes are dropped) and is
+// rethrown, as the original exception, by every later call of add_keyframe, reset, wait and
+// latest, so the caller sees it at the next frame or at the latest in finish().
 #include <condition_variable>
+#include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <exception>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -32,7 +40,11 @@ struct MapperUpdate {
 
 class LocalMapper {
  public:
-  LocalMapper(const Rig& rig, const VoOptions& options);
+  // Called with each keyframe at the start of its window step, on the thread that runs the step;
+  // tests use it to inject a failure.
+  using StepHook = std::function<void(const Keyframe&)>;
+
+  LocalMapper(const Rig& rig, const VoOptions& options, StepHook before_step = {});
   ~LocalMapper();
   LocalMapper(const LocalMapper&) = delete;
   LocalMapper& operator=(const LocalMapper&) = delete;
@@ -41,14 +53,18 @@ class LocalMapper {
   void add_keyframe(const Keyframe& kf);
   // The newest finished update, if newer than `after_sequence`.
   bool latest(int64_t after_sequence, MapperUpdate* out);
-  // Waits until every queued keyframe has been processed.
+  // Waits until every queued keyframe has been processed (or the worker failed: then rethrows).
   void wait();
   // Drops the window (after a tracking reset).
   void reset();
 
   bool optimizer_available() const;
-  int runs() const { return runs_; }
-  double total_ms() const { return total_ms_; }
+  int runs() const;
+  double total_ms() const;
+  // Window points whose keyframe index the mapper remembers (for the rho it returns). Bounded by
+  // the points of the window's keyframes: entries leave with their keyframe. Threaded: call after
+  // wait() (the worker owns this state while it runs).
+  std::size_t remembered_points() const;
 
  private:
   struct Job {
@@ -58,11 +74,15 @@ class LocalMapper {
   struct State;
   void run(const Job& job);
   void worker();
+  // Rethrows the worker's exception, if any. Caller holds mutex_.
+  void rethrow_worker_error() const;
+  void enqueue(Job job);
 
   Rig rig_;
   VoOptions options_;
   std::unique_ptr<State> state_;
-  std::mutex mutex_;
+  StepHook before_step_;
+  mutable std::mutex mutex_;  // guards everything below, shared with the worker
   std::condition_variable cv_, done_cv_;
   std::deque<Job> queue_;
   bool busy_ = false, stop_ = false;
@@ -70,6 +90,7 @@ class LocalMapper {
   MapperUpdate latest_;
   int runs_ = 0;
   double total_ms_ = 0;
+  std::exception_ptr worker_error_;  // first exception of the worker; it stopped then
 };
 
 }  // namespace mcvo::vo

@@ -49,6 +49,8 @@ class VoSystem {
   VoSystem(const Rig& rig, const VoOptions& options);
   ~VoSystem();
 
+  // Both rethrow an exception of the threaded mapper's worker (the first one; the worker stopped
+  // there), at the next call after it happened: the mapper thread never terminates the process.
   FrameStatus process(const MultiFrame& frame);
   // Waits for the threaded mapper and applies its last update.
   void finish();
