@@ -1,6 +1,6 @@
 # mcvo::renderer: Embree scene, rays through core's camera models, lighting, sensor model,
 # and (with mcvo::sim) the in-memory RenderedStream.
-set(MCVO_RENDERER_SOURCES settings.cpp sensor.cpp renderer.cpp)
+set(MCVO_RENDERER_SOURCES settings.cpp isa.cpp sensor.cpp renderer.cpp)
 if(TARGET mcvo_sim)
   list(APPEND MCVO_RENDERER_SOURCES stream.cpp)
 endif()
@@ -15,10 +15,23 @@ if(TARGET mcvo_sim)
   target_link_libraries(mcvo_renderer PUBLIC mcvo::sim)
 endif()
 
-set(MCVO_RENDERER_TESTS renderer_test.cpp sensor_test.cpp settings_test.cpp)
+set(MCVO_RENDERER_TESTS renderer_test.cpp isa_test.cpp sensor_test.cpp settings_test.cpp)
 if(TARGET mcvo_sim)
   list(APPEND MCVO_RENDERER_TESTS stream_test.cpp)
 endif()
 mcvo_add_test(mcvo_renderer_tests PREFIX renderer.
   SOURCES ${MCVO_RENDERER_TESTS}
   LIBS mcvo::renderer)
+
+# The ISA matrix in ctest: the whole renderer suite once more with Embree and our shading
+# dispatch forced to lower ISAs (possible on any x86-64 CPU), so that a machine with AVX-512
+# also runs the paths of AVX2 and SSE machines. One ctest name per forced ISA.
+foreach(forced "avx2:avx2" "sse4.2:sse2")
+  string(REPLACE ":" ";" pair ${forced})
+  list(GET pair 0 embree_isa)
+  list(GET pair 1 shading_isa)
+  add_test(NAME renderer.forced_isa.${embree_isa} COMMAND mcvo_renderer_tests)
+  set_tests_properties(renderer.forced_isa.${embree_isa} PROPERTIES
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 900
+    ENVIRONMENT "MCVO_EMBREE_ISA=${embree_isa};MCVO_SHADING_ISA=${shading_isa}")
+endforeach()

@@ -124,6 +124,55 @@ inline void set_primary_ray(RTCRayHit16& rh, int l, float ox, float oy, float oz
   rh.ray.flags[l] = 0;
 }
 
+// Flush-to-zero and denormals-are-zero for one task body (Embree's advice for render threads),
+// restoring the thread's previous modes after it: the calling thread joins the arena's work, and
+// the caller's own arithmetic (the VO in the same process) must not inherit the modes.
+class FlushDenormalsScope {
+ public:
+  FlushDenormalsScope() : saved_(_mm_getcsr()) {
+    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+  }
+  ~FlushDenormalsScope() { _mm_setcsr(saved_); }
+  FlushDenormalsScope(const FlushDenormalsScope&) = delete;
+  FlushDenormalsScope& operator=(const FlushDenormalsScope&) = delete;
+
+ private:
+  unsigned saved_;
+};
+
+// Embree, without AVX-512, runs a 16-wide call as two 8-wide halves and checks every ray of a
+// half that holds any active lane, masked or not (bvh_intersector_hybrid's valid-ray assertion).
+// So a lane whose valid flag is 0 must still hold a valid ray: a finite origin, a unit direction
+// and an empty interval (tfar < tnear), which traversal skips. Every packet call goes through
+// these two functions, which park the inactive lanes first.
+inline void park_inactive_lanes(const int* valid, RTCRay16& ray) {
+  for (int l = 0; l < 16; ++l) {
+    if (valid[l]) continue;
+    ray.org_x[l] = ray.org_y[l] = ray.org_z[l] = 0.0f;
+    ray.dir_x[l] = 1.0f;
+    ray.dir_y[l] = ray.dir_z[l] = 0.0f;
+    ray.tnear[l] = 0.0f;
+    ray.tfar[l] = -1.0f;
+    ray.time[l] = 0.0f;
+    ray.mask[l] = 0xFFFFFFFFu;
+    ray.id[l] = l;
+    ray.flags[l] = 0;
+  }
+}
+
+inline void intersect16(const int* valid, RTCScene scene, RTCIntersectContext* ctx, RTCRayHit16* rh) {
+  park_inactive_lanes(valid, rh->ray);
+  for (int l = 0; l < 16; ++l)
+    if (!valid[l]) rh->hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect16(valid, scene, ctx, rh);
+}
+
+inline void occluded16(const int* valid, RTCScene scene, RTCIntersectContext* ctx, RTCRay16* ray) {
+  park_inactive_lanes(valid, *ray);
+  rtcOccluded16(valid, scene, ctx, ray);
+}
+
 }  // namespace
 
 Lighting parse_lighting(const std::string& name, const std::string& file) {
@@ -152,6 +201,7 @@ struct Renderer::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   double build_s = 0;
+  IsaChoice isa;
   mutable tbb::task_arena arena;
   bool nir = false;
   // Day.
@@ -304,7 +354,7 @@ struct Renderer::Impl {
       for (int l = 0; l < 16; ++l) radiance[l] = 0.0f, t_hit[l] = kInf;
       return;
     }
-    rtcIntersect16(L.valid, scene, &ctx, &rh);
+    intersect16(L.valid, scene, &ctx, &rh);
     if (stats) stats->primary += nvalid;
 
     // Hit geometry for all 16 lanes at once (branch-free, so the compiler vectorises it); lanes
@@ -392,7 +442,7 @@ struct Renderer::Impl {
           hi = hi.cwiseMax(Vec3f(px[l], py[l], pz[l]));
         }
     sb.n = nb;
-    if (nb > 0) scenes::shade_surfaces(shading, &sb);
+    if (nb > 0) scenes::shade_surfaces_variant(shading, &sb, isa.shading_level);
     for (int k = 0; k < nb; ++k) {
       const int l = lane_of[k];
       albedo[l] = nir ? sb.nir[k] : sb.vis[k];
@@ -433,7 +483,7 @@ struct Renderer::Impl {
           sh.id[l] = l;
           sh.flags[l] = 0;
         }
-        rtcOccluded16(svalid, scene, &ctx, &sh);
+        occluded16(svalid, scene, &ctx, &sh);
         if (stats) stats->shadow += n;
       }
       for (int l = 0; l < 16; ++l)
@@ -555,6 +605,7 @@ Renderer::Renderer(scenes::SceneDesc scene, const Rig& rig, Lighting lighting, c
   I.settings = settings;
   I.desc = std::move(scene);
   I.nir = lighting == Lighting::kNir;
+  I.isa = resolve_isa(settings.render);
   const std::string why = I.desc.check();
   if (!why.empty()) throw InputError("scene", 0, "scene", "a consistent scene: " + why);
   if (I.desc.triangles.empty()) throw InputError("scene", 0, "scene", "a scene with at least one triangle");
@@ -660,8 +711,11 @@ Renderer::Renderer(scenes::SceneDesc scene, const Rig& rig, Lighting lighting, c
 
   // Embree scene, built once.
   const auto t0 = std::chrono::steady_clock::now();
-  I.device = rtcNewDevice(nullptr);
-  if (!I.device) throw std::runtime_error("rtcNewDevice failed");
+  const std::string config = I.isa.embree_config();
+  I.device = rtcNewDevice(config.empty() ? nullptr : config.c_str());
+  if (!I.device)
+    throw std::runtime_error("rtcNewDevice(\"" + config + "\") failed: Embree error " +
+                             std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))));
   I.scene = rtcNewScene(I.device);
   rtcSetSceneBuildQuality(I.scene, RTC_BUILD_QUALITY_HIGH);
   RTCGeometry geom = rtcNewGeometry(I.device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -705,6 +759,7 @@ double Renderer::build_seconds() const { return impl_->build_s; }
 size_t Renderer::num_triangles() const { return impl_->desc.triangles.size(); }
 size_t Renderer::num_lamps() const { return impl_->lamps.size(); }
 const RenderSettings& Renderer::settings() const { return impl_->settings; }
+const IsaChoice& Renderer::isa() const { return impl_->isa; }
 
 void Renderer::render(int cam, const std::vector<SE3>& T_world_body, const SE3& T_world_body_mid, ImageF* radiance,
                       ImageF* depth, RayStats* stats) const {
@@ -736,8 +791,7 @@ void Renderer::render(int cam, const std::vector<SE3>& T_world_body, const SE3& 
 
   I.arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, ntx * nty, 1), [&](const tbb::blocked_range<int>& r) {
-      _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
-      _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+      const FlushDenormalsScope ftz;
       std::vector<uint32_t> lamp_buf;
       Lanes L;
       float rad[16], th[16], acc[16];
@@ -840,7 +894,7 @@ void Renderer::render(int cam, const std::vector<SE3>& T_world_body, const SE3& 
                 bz[l] = C.bearings[pi].z();
                 set_primary_ray(rh, l, P.o.x(), P.o.y(), P.o.z(), d.x(), d.y(), d.z());
               }
-              rtcIntersect16(valid, I.scene, &ctx, &rh);
+              intersect16(valid, I.scene, &ctx, &rh);
               for (int l = 0; l < 16; ++l) {
                 const int x = px0 + (l & 3), y = py0 + (l >> 2);
                 if (x >= W || y >= H) continue;
@@ -871,8 +925,7 @@ uint64_t Renderer::trace_only(int cam, const SE3& T_world_body) const {
   const float bias = static_cast<float>(I.settings.render.shadow_bias_m);
   I.arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, ntx * nty, 1), [&](const tbb::blocked_range<int>& r) {
-      _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
-      _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+      const FlushDenormalsScope ftz;
       RTCIntersectContext ctx;
       rtcInitIntersectContext(&ctx);
       ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -889,7 +942,7 @@ uint64_t Renderer::trace_only(int cam, const SE3& T_world_body) const {
               rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
               set_primary_ray(rh, l, P.o.x(), P.o.y(), P.o.z(), dx[l], dy[l], dz[l]);
             }
-            rtcIntersect16(valid, I.scene, &ctx, &rh);
+            intersect16(valid, I.scene, &ctx, &rh);
             if (!day) continue;
             RTCRay16 sh;
             alignas(64) int sv[16];
@@ -916,7 +969,7 @@ uint64_t Renderer::trace_only(int cam, const SE3& T_world_body) const {
               sh.flags[l] = 0;
               ++n;
             }
-            rtcOccluded16(sv, I.scene, &ctx, &sh);
+            occluded16(sv, I.scene, &ctx, &sh);
           }
         counts[tile] = n;
       }

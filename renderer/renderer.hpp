@@ -17,6 +17,7 @@
 
 #include "core/image.hpp"
 #include "core/rig.hpp"
+#include "renderer/isa.hpp"
 #include "renderer/sensor.hpp"
 #include "renderer/settings.hpp"
 #include "scenes/scene.hpp"
@@ -67,6 +68,8 @@ class Renderer {
   // The rig's own lamps (nir: the illuminators; otherwise none), body frame, as calibration.
   std::vector<Illuminator> illuminators() const;
   const RenderSettings& settings() const;
+  // The SIMD paths this renderer runs (settings and environment resolved; see renderer/isa.hpp).
+  const IsaChoice& isa() const;
 
  private:
   struct Impl;

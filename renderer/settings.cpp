@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "renderer/isa.hpp"
 
 namespace mcvo::renderer {
 namespace {
@@ -41,6 +42,12 @@ void read_render(ConfigReader& r, RenderOptions& o) {
   r.read("motion_steps", o.motion_steps, "poses per exposure interval when blurring", 2, 64);
   r.read("threads", o.threads, "render threads (0 = all cores); images do not depend on it", 0, 1024);
   r.read("shadow_bias_m", o.shadow_bias_m, "shadow-ray start offset along the normal", 0, 0.1);
+  r.read("embree_isa", o.embree_isa,
+         "Embree traversal kernels (its isa= device config; auto = the CPU's best); env MCVO_EMBREE_ISA wins",
+         embree_isa_names());
+  r.read("shading_isa", o.shading_isa,
+         "our shading dispatch (auto = the CPU's best; every choice gives the same bytes); env MCVO_SHADING_ISA wins",
+         shading_isa_names());
 }
 
 void read_lights(ConfigReader& r, LightsOptions& l) {

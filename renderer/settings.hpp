@@ -51,6 +51,10 @@ struct RenderOptions {
   int motion_steps = 8;      // poses per exposure when blurring
   int threads = 0;           // 0 = all cores
   double shadow_bias_m = 2e-3;
+  // SIMD paths (renderer/isa.hpp): auto = the best the CPU runs; MCVO_EMBREE_ISA and
+  // MCVO_SHADING_ISA in the environment win over these.
+  std::string embree_isa = "auto";   // auto | sse2 | sse4.2 | avx | avx2 | avx512 (Embree's isa= config)
+  std::string shading_isa = "auto";  // auto | sse2 | avx2 | avx512 (our shading dispatch; same bytes on all)
   std::string check() const;
 };
 
