@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -55,6 +57,64 @@ void set_key_path(YAML::Node root, const std::vector<std::string>& parts, const 
   chain.back()[parts.back()] = value;
 }
 
+// A key without a line in the file may have come from --set: say so, once.
+std::string or_set(const std::string& file) {
+  return file.find("--set") == std::string::npos ? file + " (or --set)" : file;
+}
+
+// 1-based number of the first line up to `last_line` whose indentation holds a tab, 0 if none.
+// yaml-cpp reports such a tab as e.g. "illegal map value"; the user needs to hear "tab".
+int first_tab_indented_line(const std::string& text, int last_line) {
+  std::istringstream in(text);
+  std::string line;
+  for (int n = 1; n <= last_line && std::getline(in, line); ++n) {
+    const size_t indent_end = line.find_first_not_of(" \t");
+    if (indent_end == std::string::npos) continue;  // blank lines do not indent anything
+    if (line.find('\t') < indent_end) return n;
+  }
+  return 0;
+}
+
+// Aliases make the document a graph: a cycle (`a: &x [*x]`) sends every walk over it (this one,
+// the emitter) into endless recursion, and aliases of aliases multiply the nodes a walk visits
+// (a "billion laughs" file). Both are refused while walking for repeated keys (found by fuzzing).
+struct NodeWalk {
+  std::vector<int> open;  // source positions of the maps and lists being walked (ancestors)
+  size_t visited = 0;     // maps and lists visited, aliases expanded
+};
+constexpr size_t kMaxYamlCollections = 100000;
+
+// yaml-cpp keeps every entry of a repeated key and lookups return the first: a later value
+// would be silently ignored, so a repeated key anywhere in the document is refused.
+void check_unique_keys(const YAML::Node& n, const std::string& file, const std::string& path, NodeWalk& walk) {
+  if (!n.IsMap() && !n.IsSequence()) return;
+  const int pos = n.Mark().pos;
+  if (std::find(walk.open.begin(), walk.open.end(), pos) != walk.open.end())
+    throw InputError(file, mark_line(n), path, "no alias that refers to a map or list containing it (a cycle)");
+  if (++walk.visited > kMaxYamlCollections)
+    throw InputError(file, mark_line(n), path,
+                     "at most " + std::to_string(kMaxYamlCollections) + " maps and lists, aliases expanded");
+  walk.open.push_back(pos);
+  if (n.IsMap()) {
+    std::map<std::string, int> first_line;
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      if (!it->first.IsScalar()) continue;
+      const std::string key = it->first.Scalar();
+      const std::string full = path.empty() ? key : path + "." + key;
+      const int line = mark_line(it->first);
+      const auto [pos, inserted] = first_line.emplace(key, line);
+      if (!inserted)
+        throw InputError(file, line, full,
+                         "duplicate key (first given on line " + std::to_string(pos->second) +
+                             "); give each key once");
+      check_unique_keys(it->second, file, full, walk);
+    }
+  } else if (n.IsSequence()) {
+    for (size_t i = 0; i < n.size(); ++i) check_unique_keys(n[i], file, path + "[" + std::to_string(i) + "]", walk);
+  }
+  walk.open.pop_back();
+}
+
 std::string range_text(double lo, double hi) {
   const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
   if (!has_lo && !has_hi) return "";
@@ -83,28 +143,31 @@ std::string format_number(double v) {
 }
 
 YAML::Node load_yaml_file(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw InputError(path, 0, "", "file not found");
-  try {
-    YAML::Node n = YAML::LoadFile(path);
-    if (n.IsNull() || !n.IsDefined()) return YAML::Node(YAML::NodeType::Map);
-    if (!n.IsMap()) throw InputError(path, mark_line(n), "", "expected a YAML map at the top level");
-    return n;
-  } catch (const YAML::ParserException& e) {
-    throw InputError(path, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
-  } catch (const YAML::BadFile&) {
-    throw InputError(path, 0, "", "cannot read the file");
-  }
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path, 0, "", "file not found");
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, 0, "", "is a directory; expected a YAML file");
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path, 0, "", "cannot open the file for reading");
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  if (f.bad()) throw InputError(path, 0, "", "cannot read the file");
+  return parse_yaml_string(text, path);
 }
 
 YAML::Node parse_yaml_string(const std::string& text, const std::string& name) {
+  YAML::Node n;
   try {
-    YAML::Node n = YAML::Load(text);
-    if (n.IsNull() || !n.IsDefined()) return YAML::Node(YAML::NodeType::Map);
-    if (!n.IsMap()) throw InputError(name, mark_line(n), "", "expected a YAML map at the top level");
-    return n;
+    n = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw InputError(name, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
+    const int line = e.mark.line + 1;
+    if (const int tab = first_tab_indented_line(text, line); tab > 0)
+      throw InputError(name, tab, "", "a tab is not allowed for indentation in YAML; indent with spaces");
+    throw InputError(name, line, "", "YAML syntax error: " + e.msg);
   }
+  if (n.IsNull() || !n.IsDefined()) return YAML::Node(YAML::NodeType::Map);
+  if (!n.IsMap()) throw InputError(name, mark_line(n), "", "expected a YAML map at the top level");
+  NodeWalk walk;
+  check_unique_keys(n, name, "", walk);
+  return n;
 }
 
 void apply_overrides(YAML::Node& root, const std::vector<std::string>& assignments) {
@@ -120,6 +183,8 @@ void apply_overrides(YAML::Node& root, const std::vector<std::string>& assignmen
     } catch (const YAML::ParserException& e) {
       throw InputError("--set", 0, key, "value is not valid YAML: " + e.msg);
     }
+    NodeWalk walk;  // the same refusals as for a file: repeated keys, alias cycles
+    check_unique_keys(value, "--set", key, walk);
     set_key_path(root, parts, value, key, "--set");
   }
 }
@@ -140,7 +205,7 @@ int ConfigReader::line_of(const std::string& key) const {
 
 void ConfigReader::fail(const std::string& key, const std::string& expected) const {
   const int line = line_of(key);
-  throw InputError(line > 0 ? file_ : (file_ + " (or --set)"), line, path(key), expected);
+  throw InputError(line > 0 ? file_ : or_set(file_), line, path(key), expected);
 }
 
 bool ConfigReader::has(const std::string& key) const {
@@ -266,7 +331,7 @@ void ConfigReader::finish() const {
       std::sort(known.begin(), known.end());
       known.erase(std::unique(known.begin(), known.end()), known.end());
       const int line = mark_line(it->first);
-      throw InputError(line > 0 ? file_ : file_ + " (or --set)", line, path(k),
+      throw InputError(line > 0 ? file_ : or_set(file_), line, path(k),
                        "unknown key; expected one of: " + join(known, ", "));
     }
   }

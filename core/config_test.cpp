@@ -69,6 +69,51 @@ TEST(Config, ErrorsNameFileLineKeyAndExpectation) {
   test::expect_input_error([] { load_yaml_file("/nonexistent/x.yaml"); }, {"/nonexistent/x.yaml", "not found"});
 }
 
+TEST(Config, DuplicateKeyIsRefusedNamingFileLineAndKey) {
+  test::expect_input_error([] { parse_yaml_string("speed: 1\ncount: 2\nspeed: 3\n", "dup.yaml"); },
+                           {"dup.yaml:3", "key 'speed'", "duplicate", "line 1"});
+}
+
+TEST(Config, DuplicateKeyInsideNestedMapsAndListsNamesItsPath) {
+  test::expect_input_error([] { parse_yaml_string("sub:\n  inner: 1\n  inner: 2\n", "n.yaml"); },
+                           {"n.yaml:3", "sub.inner", "duplicate"});
+  test::expect_input_error([] { parse_yaml_string("l:\n  - {a: 1, a: 2}\n", "l.yaml"); },
+                           {"l.yaml:2", "l[0].a", "duplicate"});
+}
+
+TEST(Config, TabInIndentationIsNamedAsATab) {
+  test::expect_input_error([] { parse_yaml_string("a: 1\nb:\n\tc: 2\n", "tab.yaml"); },
+                           {"tab.yaml:3", "tab is not allowed for indentation"});
+  // A tab after the indentation is only white space.
+  EXPECT_NO_THROW(parse_yaml_string("a:\t1\nb: [1,\t2]\n", "ok.yaml"));
+}
+
+TEST(Config, DirectoryGivenAsAFileIsNamed) {
+  test::TempDir tmp;
+  test::expect_input_error([&] { load_yaml_file(tmp.str()); }, {tmp.str(), "is a directory"});
+}
+
+TEST(Config, EmptyFileIsAnEmptyMap) {
+  test::TempDir tmp;
+  test::write_text(tmp.path() / "e.yaml", "");
+  const YAML::Node n = load_yaml_file((tmp.path() / "e.yaml").string());
+  EXPECT_TRUE(n.IsMap());
+  EXPECT_EQ(n.size(), 0u);
+}
+
+TEST(Config, KeyFromSetIsNotNamedTwiceAsSet) {
+  YAML::Node n = parse_yaml_string("", "--set");
+  apply_overrides(n, {"speed=99"});
+  ConfigReader r(n, "--set");
+  Opts o;
+  try {
+    read_opts(r, o);
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).find("(or --set)"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Config, DocsRecordEveryKeyWithDefaultAndRange) {
   std::vector<KeyDoc> docs;
   ConfigReader r(YAML::Node(), "<defaults>", "", &docs);

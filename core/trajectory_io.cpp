@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -43,9 +44,19 @@ bool is_comment_or_blank(const std::string& s) {
   return true;
 }
 
-std::vector<Line> read_lines(const std::string& path) {
+// An ifstream opens a directory without complaint and then reads nothing ("file is empty").
+std::ifstream open_text_file(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path, 0, "", "a trajectory file (not found)");
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path, 0, "", "a trajectory file (this is a directory)");
   std::ifstream f(path);
   if (!f) throw InputError(path, 0, "", "a readable trajectory file (cannot open it)");
+  return f;
+}
+
+std::vector<Line> read_lines(const std::string& path) {
+  std::ifstream f = open_text_file(path);
   std::vector<Line> lines;
   std::string s;
   int n = 0;
@@ -182,8 +193,7 @@ Parsed read_tum(const std::string& path) {
 }
 
 Parsed read_euroc(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw InputError(path, 0, "", "a readable trajectory file (cannot open it)");
+  std::ifstream f = open_text_file(path);
   Trajectory tr;
   std::vector<int> nums;
   std::string s;
@@ -290,8 +300,7 @@ TrajectoryFormat parse_trajectory_format(const std::string& name, const std::str
 }
 
 TrajectoryFormat detect_trajectory_format(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw InputError(path, 0, "", "a readable trajectory file (cannot open it)");
+  std::ifstream f = open_text_file(path);
   std::string s;
   int n = 0;
   while (std::getline(f, s)) {

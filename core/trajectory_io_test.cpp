@@ -123,6 +123,23 @@ TEST(TrajectoryIo, EmptyFileIsAnError) {
   test::expect_input_error([&] { read_trajectory(comments, TrajectoryFormat::kTum); }, {"comments.txt", "empty"});
 }
 
+TEST(TrajectoryIo, DirectoryIsNamedNotCalledEmpty) {
+  test::TempDir dir;
+  for (const auto f : {TrajectoryFormat::kTum, TrajectoryFormat::kKitti, TrajectoryFormat::kEuroc}) {
+    try {
+      read_trajectory(dir.str(), f);
+      ADD_FAILURE() << "expected an InputError";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("directory"), std::string::npos) << what;
+      EXPECT_EQ(what.find("empty"), std::string::npos) << what;
+    }
+  }
+  test::expect_input_error([&] { detect_trajectory_format(dir.str()); }, {dir.str(), "directory"});
+  test::expect_input_error([&] { read_trajectory((dir.path() / "nope.tum").string(), TrajectoryFormat::kTum); },
+                           {"nope.tum", "not found"});
+}
+
 TEST(TrajectoryIo, UnsortedTimestampsNameTheLine) {
   test::TempDir dir;
   const std::string unsorted = write_in(dir, "unsorted.txt", "2 0 0 0 0 0 0 1\n1 0 0 0 0 0 0 1\n");

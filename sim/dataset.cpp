@@ -1,6 +1,7 @@
 #include "sim/dataset.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -113,8 +114,19 @@ std::string camchain_yaml(const Rig& rig) {
 // ------------------------------------------------------------------------------------------
 // Reading helpers.
 
+// The whole token as a finite number: text, trailing characters, inf, nan and overflow
+// (1e999) are all false, where std::stod would accept some and throw std::out_of_range on others.
+bool parse_finite(const std::string& token, double* v) {
+  const char* b = token.data();
+  const char* e = b + token.size();
+  if (b != e && *b == '+') ++b;
+  const auto [p, ec] = std::from_chars(b, e, *v);
+  return ec == std::errc() && p == e && b != e && std::isfinite(*v);
+}
+
 YAML::Node load_sensor_yaml(const std::string& path) {
   if (!fs::exists(path)) throw InputError(path, 0, "", "file not found (each camera folder needs a sensor.yaml)");
+  if (fs::is_directory(path)) throw InputError(path, 0, "", "is a directory; expected a YAML file");
   std::ifstream f(path);
   std::stringstream ss;
   ss << f.rdbuf();
@@ -147,6 +159,16 @@ std::vector<double> numbers(const YAML::Node& map, const std::string& key, const
   if (out.size() < n_min || out.size() > n_max)
     throw InputError(file, key_line(map, key), key, "expected " + want + ", got " + std::to_string(out.size()));
   return out;
+}
+
+// A number in [lo, hi] at map[key] (present), else InputError naming file, line and key.
+double scalar_number(const YAML::Node& map, const std::string& key, const std::string& file, double lo, double hi) {
+  const YAML::Node n = map[key];
+  double v = 0;
+  if (!n.IsScalar() || !parse_finite(n.Scalar(), &v) || !(v >= lo && v <= hi))
+    throw InputError(file, key_line(map, key), key,
+                     "expected a number in [" + exact_number(lo) + ", " + exact_number(hi) + "]");
+  return v;
 }
 
 std::string text_of(const YAML::Node& map, const std::string& key, const std::string& def) {
@@ -183,6 +205,12 @@ std::vector<Illuminator> read_illuminators(const std::string& file) {
     il.intensity_w_sr = scalar("intensity_w_sr");
     il.cos_inner = scalar("cos_inner");
     il.cos_outer = scalar("cos_outer");
+    // The rig checks these too, but only this file can say where the lamp is written.
+    if (!(il.intensity_w_sr >= 0))
+      throw InputError(file, key_line(l, "intensity_w_sr"), key + ".intensity_w_sr", "expected a number >= 0");
+    if (!(il.cos_outer >= -1 && il.cos_inner <= 1 && (il.cos_outer <= -1 || il.cos_outer < il.cos_inner)))
+      throw InputError(file, key_line(l, "cos_outer"), key + ".cos_outer",
+                       "expected -1 <= cos_outer < cos_inner <= 1 (or both -1 for a point lamp)");
     out.push_back(il);
   }
   return out;
@@ -205,6 +233,10 @@ RigCamera read_sensor(const std::string& file, int index, double* rate_hz, bool*
   // Real calibrations are orthonormal to ~1e-6 only: re-orthonormalise through the quaternion.
   rc.T_body_cam = SE3::from_matrix(M);
   const std::vector<double> res = numbers(y, "resolution", file, 2, 2);
+  for (const double v : res)
+    if (!(v >= 8 && v <= 16384 && v == std::floor(v)))
+      throw InputError(file, key_line(y, "resolution"), "resolution",
+                       "expected [width, height] in whole pixels within [8, 16384], got " + exact_number(v));
   const std::vector<double> k = numbers(y, "intrinsics", file, 4, 4);
   const std::string model = text_of(y, "camera_model", "pinhole");
   if (model != "pinhole")
@@ -223,7 +255,7 @@ RigCamera read_sensor(const std::string& file, int index, double* rate_hz, bool*
     KannalaBrandt kb;
     kb.fx = k[0], kb.fy = k[1], kb.cx = k[2], kb.cy = k[3];
     kb.k1 = dist[0], kb.k2 = dist[1], kb.k3 = dist[2], kb.k4 = dist[3];
-    if (y["max_theta_rad"].IsDefined()) kb.max_theta = y["max_theta_rad"].as<double>();
+    if (y["max_theta_rad"].IsDefined()) kb.max_theta = scalar_number(y, "max_theta_rad", file, 1e-6, M_PI);
     rc.camera = Camera(kb, w, h);
   } else if (dm == "radial-tangential" || dm == "radtan") {
     throw InputError(file, key_line(y, "distortion_model"), "distortion_model",
@@ -235,7 +267,7 @@ RigCamera read_sensor(const std::string& file, int index, double* rate_hz, bool*
   }
   const std::string cerr = rc.camera.check();
   if (!cerr.empty()) throw InputError(file, key_line(y, "intrinsics"), "intrinsics", cerr);
-  if (y["rate_hz"].IsDefined()) *rate_hz = y["rate_hz"].as<double>();
+  if (y["rate_hz"].IsDefined()) *rate_hz = scalar_number(y, "rate_hz", file, 1e-3, 1000);
   // Optional photometric calibration (mcvo's keys; absent in real EuRoC: linear, no fall-off).
   const auto scalar_in = [&](const std::string& key, double lo, double hi, double def) {
     if (!y[key].IsDefined()) return def;
@@ -248,7 +280,12 @@ RigCamera read_sensor(const std::string& file, int index, double* rate_hz, bool*
   rc.photometric.vignetting = scalar_in("vignetting_cos4", 0.0, 1.0, 0.0);
   rc.photometric.gamma = scalar_in("response_gamma", 0.2, 5.0, 1.0);
   *has_partner = y["stereo_partner"].IsDefined();
-  if (*has_partner) rc.stereo_partner = y["stereo_partner"].as<int>();
+  if (*has_partner) {
+    const double p = scalar_number(y, "stereo_partner", file, -1, 15);
+    if (p != std::floor(p))
+      throw InputError(file, key_line(y, "stereo_partner"), "stereo_partner", "expected a camera index or -1");
+    rc.stereo_partner = static_cast<int>(p);
+  }
   return rc;
 }
 
@@ -257,6 +294,7 @@ struct CsvRow {
   std::vector<std::string> cols;
 };
 std::vector<CsvRow> read_csv(const std::string& path) {
+  if (fs::is_directory(path)) throw InputError(path, 0, "", "is a directory; expected a CSV file");
   std::ifstream f(path);
   if (!f) throw InputError(path, 0, "", "file not found");
   std::vector<CsvRow> rows;
@@ -284,6 +322,39 @@ int64_t parse_ns(const std::string& s, const std::string& file, int line) {
   } catch (const std::exception&) {
   }
   throw InputError(file, line, "", "expected a timestamp in integer nanoseconds, got '" + s + "'");
+}
+
+// Exposure [s] of every frame (times from data.csv, whose rows are on data_lines) from
+// exposures.csv: each frame exactly once, each value finite and >= 0 (0 = unknown, as in
+// CameraImage), no row for other times.
+std::vector<double> read_exposures(const std::string& file, const std::vector<int64_t>& times,
+                                   const std::vector<int>& data_lines) {
+  std::map<int64_t, size_t> frame_of;
+  for (size_t k = 0; k < times.size(); ++k) frame_of[times[k]] = k;
+  std::vector<double> out(times.size(), 0.0);
+  std::vector<int> line_of(times.size(), 0);
+  for (const CsvRow& row : read_csv(file)) {
+    if (row.cols.size() < 2) throw InputError(file, row.line, "", "expected 'timestamp [ns],exposure [s]'");
+    const int64_t t = parse_ns(row.cols[0], file, row.line);
+    double v = 0;
+    if (!parse_finite(row.cols[1], &v) || !(v >= 0))
+      throw InputError(file, row.line, "exposure",
+                       "a finite exposure time in seconds >= 0 (0 = unknown), got '" + row.cols[1] + "'");
+    const auto it = frame_of.find(t);
+    if (it == frame_of.end())
+      throw InputError(file, row.line, "timestamp", "a timestamp of an image in data.csv; " + row.cols[0] + " is none");
+    if (line_of[it->second] > 0)
+      throw InputError(file, row.line, "timestamp",
+                       "one exposure per image; " + row.cols[0] + " was given on line " +
+                           std::to_string(line_of[it->second]) + " already");
+    out[it->second] = v;
+    line_of[it->second] = row.line;
+  }
+  for (size_t k = 0; k < times.size(); ++k)
+    if (line_of[k] == 0)
+      throw InputError(file, 0, "", "an exposure for every image; none for " + std::to_string(times[k]) +
+                                        " (data.csv line " + std::to_string(data_lines[k]) + ")");
+  return out;
 }
 
 std::vector<std::string> sorted_pngs(const fs::path& dir) {
@@ -400,6 +471,7 @@ void DatasetReader::open_euroc() {
   bool any_partner = false;
   std::vector<std::vector<int64_t>> cam_times(n);
   std::vector<std::vector<std::string>> cam_files(n);
+  std::vector<std::vector<int>> data_csv_lines(n);
   for (int i = 0; i < n; ++i) {
     double r = rate;
     bool has_partner = false;
@@ -410,6 +482,7 @@ void DatasetReader::open_euroc() {
     for (const CsvRow& row : read_csv(csv)) {
       if (row.cols.size() < 2) throw InputError(csv, row.line, "", "expected 'timestamp [ns],filename'");
       cam_times[i].push_back(parse_ns(row.cols[0], csv, row.line));
+      data_csv_lines[i].push_back(row.line);
       const std::string img = (root / cam_dir(i) / "data" / row.cols[1]).string();
       if (!fs::exists(img))
         throw InputError(img, 0, "", "image listed in " + csv + " line " + std::to_string(row.line) + " is missing");
@@ -443,22 +516,13 @@ void DatasetReader::open_euroc() {
   depths_.assign(F, std::vector<std::string>(n));
   exposures_.assign(F, std::vector<double>(n, 0.0));
   for (int i = 0; i < n; ++i) {
-    std::map<int64_t, double> exp;
     const fs::path ef = root / cam_dir(i) / "exposures.csv";
-    if (fs::exists(ef)) {
-      for (const CsvRow& row : read_csv(ef.string())) {
-        if (row.cols.size() < 2) throw InputError(ef.string(), row.line, "", "expected 'timestamp [ns],exposure [s]'");
-        try {
-          exp[parse_ns(row.cols[0], ef.string(), row.line)] = std::stod(row.cols[1]);
-        } catch (const std::invalid_argument&) {
-          throw InputError(ef.string(), row.line, "", "expected an exposure in seconds, got '" + row.cols[1] + "'");
-        }
-      }
-    }
+    // Real EuRoC data has no exposures.csv: exposure unknown (0). When the file is there, it must
+    // give one valid exposure per image, or the photometric model would silently use 0.
+    const std::vector<double> exp = fs::exists(ef) ? read_exposures(ef.string(), times_, data_csv_lines[i]) : std::vector<double>();
     for (size_t k = 0; k < F; ++k) {
       images_[k][i] = cam_files[i][k];
-      const auto it = exp.find(times_[k]);
-      if (it != exp.end()) exposures_[k][i] = it->second;
+      if (!exp.empty()) exposures_[k][i] = exp[k];
       const fs::path d = root / cam_dir(i) / "depth" / (std::to_string(times_[k]) + ".exr");
       if (fs::exists(d)) depths_[k][i] = d.string();
     }
@@ -489,8 +553,10 @@ void DatasetReader::open_kitti(const std::string& left, const std::string& right
   const std::string calib = (root / "calib.txt").string();
   // P0, P1: labelled lines ("P0: ...") or, as in some copies, the first two unlabelled lines.
   std::map<std::string, std::vector<double>> P;
+  std::map<std::string, int> P_line;
   std::vector<std::vector<double>> unlabelled;
   {
+    if (fs::is_directory(calib)) throw InputError(calib, 0, "", "is a directory; expected the calibration file");
     std::ifstream f(calib);
     std::string line;
     for (int n = 1; std::getline(f, line); ++n) {
@@ -506,27 +572,33 @@ void DatasetReader::open_kitti(const std::string& left, const std::string& right
         ss.str(line);
       }
       for (std::string tok; ss >> tok;) {
-        try {
-          v.push_back(std::stod(tok));
-        } catch (const std::exception&) {
-          throw InputError(calib, n, label, "expected numbers, got '" + tok + "'");
-        }
+        double x = 0;
+        if (!parse_finite(tok, &x)) throw InputError(calib, n, label, "expected finite numbers, got '" + tok + "'");
+        v.push_back(x);
       }
       if ((label.empty() || label[0] == 'P') && v.size() != 12)
         throw InputError(calib, n, label, "expected 12 numbers (a 3x4 projection matrix), got " + std::to_string(v.size()));
-      if (label.empty())
+      if (label.empty()) {
         unlabelled.push_back(v);
-      else
+      } else {
+        if (P.count(label)) throw InputError(calib, n, label, "each matrix once; " + label + " is given twice");
         P[label] = v;
+        P_line[label] = n;
+      }
     }
   }
   if (!P.count("P0") && unlabelled.size() >= 2) P["P0"] = unlabelled[0], P["P1"] = unlabelled[1];
-  if (!P.count("P0") || !P.count("P1"))
-    throw InputError(calib, 0, "P0", "expected projection matrices P0 and P1 (12 numbers each)");
+  for (const char* key : {"P0", "P1"})
+    if (!P.count(key))
+      throw InputError(calib, 0, key, std::string("missing: expected projection matrices P0 and P1 (12 numbers each); ") +
+                                          key + " is not given");
   const std::vector<double>&P0 = P["P0"], &P1 = P["P1"];
-  if (!(P0[0] > 0) || !(P1[0] > 0)) throw InputError(calib, 0, "P0", "focal lengths must be positive");
+  for (const char* key : {"P0", "P1"})
+    if (!(P[key][0] > 0 && P[key][5] > 0))
+      throw InputError(calib, P_line[key], key, "focal lengths (entries 1 and 6) must be positive");
   const double baseline = -P1[3] / P1[0];
-  if (!(baseline > 0)) throw InputError(calib, 0, "P1", "P1[0][3] must be -fx * baseline < 0 (right camera on the right)");
+  if (!(baseline > 0))
+    throw InputError(calib, P_line["P1"], "P1", "P1[0][3] must be -fx * baseline < 0 (right camera on the right)");
 
   const fs::path dl = root / left, dr = root / right;
   const std::vector<std::string> names_l = sorted_pngs(dl), names_r = sorted_pngs(dr);
@@ -538,6 +610,9 @@ void DatasetReader::open_kitti(const std::string& left, const std::string& right
     if (names_l[k] != names_r[k])
       throw InputError((dr / names_l[k]).string(), 0, "", "missing: every left image needs a right image of the same name");
   const auto [w, h] = read_image_size((dl / names_l[0]).string());
+  if (w < 8 || h < 8 || w > 16384 || h > 16384)
+    throw InputError((dl / names_l[0]).string(), 0, "",
+                     "an image of 8 to 16384 pixels a side; its header says " + std::to_string(w) + "x" + std::to_string(h));
 
   RigCamera c0, c1;
   c0.name = "cam0", c1.name = "cam1";
@@ -551,20 +626,24 @@ void DatasetReader::open_kitti(const std::string& left, const std::string& right
   const fs::path times_file = root / "times.txt";
   times_.clear();
   if (fs::exists(times_file)) {
+    if (fs::is_directory(times_file)) throw InputError(times_file.string(), 0, "", "is a directory; expected a file");
     std::ifstream f(times_file);
     std::string line;
     for (int n = 1; std::getline(f, line); ++n) {
-      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      try {
-        times_.push_back(s_to_ns(std::stod(line)));
-      } catch (const std::exception&) {
-        throw InputError(times_file.string(), n, "", "expected a time in seconds");
-      }
+      const size_t a = line.find_first_not_of(" \t\r"), b = line.find_last_not_of(" \t\r");
+      if (a == std::string::npos) continue;
+      double t = 0;
+      if (!parse_finite(line.substr(a, b - a + 1), &t) || std::abs(t) > 9e9)
+        throw InputError(times_file.string(), n, "", "expected one time in seconds per line, got '" + line + "'");
+      if (!times_.empty() && s_to_ns(t) <= times_.back())
+        throw InputError(times_file.string(), n, "", "times must increase");
+      times_.push_back(s_to_ns(t));
     }
     if (times_.size() != names_l.size())
       throw InputError(times_file.string(), 0, "", "lists " + std::to_string(times_.size()) + " times for " +
                                                        std::to_string(names_l.size()) + " images");
-    rig_.rate_hz = times_.size() > 1 ? (times_.size() - 1) / ns_to_s(times_.back() - times_.front()) : 10.0;
+    // The span in seconds from each end (back - front in ns overflows int64 for times near +-9e9 s).
+    rig_.rate_hz = times_.size() > 1 ? (times_.size() - 1) / (ns_to_s(times_.back()) - ns_to_s(times_.front())) : 10.0;
   } else {
     for (size_t k = 0; k < names_l.size(); ++k) times_.push_back(static_cast<int64_t>(k) * 100'000'000);
     rig_.rate_hz = 10.0;
@@ -594,18 +673,26 @@ void DatasetReader::open_kitti(const std::string& left, const std::string& right
   }
 }
 
+std::string DatasetReader::calibration_file(int camera) const {
+  if (format_ == "kitti") return (fs::path(root_) / "calib.txt").string() + " and the first left image";
+  return (fs::path(root_) / cam_dir(camera) / "sensor.yaml").string();
+}
+
 void DatasetReader::read_frame(int index, MultiFrame* out) const {
   if (index < 0 || index >= num_frames()) throw std::out_of_range("DatasetReader::read_frame index");
   out->t_ns = times_[index];
   out->cameras.assign(rig_.size(), CameraImage{});
   for (int i = 0; i < rig_.size(); ++i) {
     CameraImage& ci = out->cameras[i];
-    ci.image = read_image8(images_[index][i]);
     const Camera& cam = rig_.cameras[i].camera;
-    if (ci.image.width != cam.width() || ci.image.height != cam.height())
+    // The header first: a corrupt file may claim any size, and decoding would allocate it.
+    const auto [w, h] = read_image_size(images_[index][i]);
+    if (w != cam.width() || h != cam.height())
       throw InputError(images_[index][i], 0, "",
-                       "image is " + std::to_string(ci.image.width) + "x" + std::to_string(ci.image.height) +
-                           " but the calibration says " + std::to_string(cam.width()) + "x" + std::to_string(cam.height()));
+                       "image is " + std::to_string(w) + "x" + std::to_string(h) + " but the calibration (" +
+                           calibration_file(i) + ") says " + std::to_string(cam.width()) + "x" +
+                           std::to_string(cam.height()));
+    ci.image = read_image8(images_[index][i]);
     ci.exposure_s = exposures_[index][i];
     if (!depths_[index][i].empty()) ci.depth_m = read_image_float(depths_[index][i]);
   }

@@ -64,6 +64,8 @@ class DatasetReader : public FrameSource {
   DatasetReader() = default;
   void open_euroc();
   void open_kitti(const std::string& left, const std::string& right);
+  // The file that gives camera i's resolution (sensor.yaml or calib.txt), for messages.
+  std::string calibration_file(int camera) const;
 
   std::string root_, format_;
   Rig rig_;

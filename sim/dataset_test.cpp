@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "core/error.hpp"
@@ -215,7 +216,11 @@ TEST(Dataset, BadIlluminatorsNameFileLineAndKey) {
   expect_input_error([&] { DatasetReader::open(dir.string()); }, {"body.yaml", "position", "3 numbers"});
   test::write_text(yaml, "illuminators:\n  - {position: [0, 0, 1], axis: [1, 0, 0], intensity_w_sr: 5, "
                          "cos_inner: 0.5, cos_outer: 0.9}\n");
-  expect_input_error([&] { DatasetReader::open(dir.string()); }, {"illuminator 0", "cos_outer < cos_inner"});
+  expect_input_error([&] { DatasetReader::open(dir.string()); },
+                     {"body.yaml:2", "illuminators[0].cos_outer", "cos_outer < cos_inner"});
+  test::write_text(yaml, "illuminators:\n  - {position: [0, 0, 1], axis: [1, 0, 0], intensity_w_sr: -5, "
+                         "cos_inner: 0.9, cos_outer: 0.5}\n");
+  expect_input_error([&] { DatasetReader::open(dir.string()); }, {"body.yaml:2", "illuminators[0].intensity_w_sr"});
 }
 
 TEST(Dataset, MismatchedCamerasNameTheFile) {
@@ -332,6 +337,135 @@ TEST(Dataset, KittiMismatchNamesTheFolder) {
   EXPECT_EQ(r->timestamps()[2], 100'000'000);
   test::write_text(dir / "times.txt", "0.0\n0.05\n");
   expect_input_error([&] { DatasetReader::open(dir.string()); }, {"times.txt", "2 times"});
+}
+
+// The dataset of write_test_dataset with cam0's exposures.csv replaced by `text`.
+void expect_exposures_refused(const std::string& text, std::initializer_list<std::string> fragments) {
+  test::TempDir tmp("sim-ds");
+  const fs::path dir = tmp.path() / "seq";
+  write_test_dataset(dir, test_rig(), false);
+  test::write_text(dir / "mav0/cam0/exposures.csv", text);
+  expect_input_error([&] { DatasetReader::open(dir.string()); }, fragments);
+}
+
+TEST(Dataset, ExposuresMustCoverEveryImageExactlyOnce) {
+  const std::string head = "#timestamp [ns],exposure [s]\n";
+  expect_exposures_refused(head + "0,0.001\n50000000,0.002\n", {"cam0/exposures.csv", "100000000", "data.csv line"});
+  expect_exposures_refused(head + "0,0.001\n50000000,0.002\n100000000,0.003\n7,0.004\n",
+                           {"cam0/exposures.csv:5", "timestamp", "7"});
+  expect_exposures_refused(head + "0,0.001\n0,0.001\n50000000,0.002\n100000000,0.003\n",
+                           {"cam0/exposures.csv:3", "line 2 already"});
+}
+
+TEST(Dataset, ExposuresMustBeFiniteAndNotNegative) {
+  const std::string head = "#timestamp [ns],exposure [s]\n", rest = "50000000,0.002\n100000000,0.003\n";
+  expect_exposures_refused(head + "0,nan\n" + rest, {"cam0/exposures.csv:2", "exposure", "nan"});
+  expect_exposures_refused(head + "0,-5\n" + rest, {"cam0/exposures.csv:2", "exposure", "-5"});
+  expect_exposures_refused(head + "0,1e999\n" + rest, {"cam0/exposures.csv:2", "exposure", "1e999"});
+  expect_exposures_refused(head + "0,fast\n" + rest, {"cam0/exposures.csv:2", "exposure"});
+}
+
+TEST(Dataset, ExposuresReadBackWhenComplete) {
+  test::TempDir tmp("sim-ds");
+  const fs::path dir = tmp.path() / "seq";
+  write_test_dataset(dir, test_rig(), false);
+  MultiFrame f;
+  auto r = DatasetReader::open(dir.string());
+  r->read_frame(2, &f);
+  EXPECT_DOUBLE_EQ(f.cameras[1].exposure_s, 0.003 + 0.0001);
+}
+
+TEST(Dataset, SensorYamlResolutionErrorNamesItsOwnLineAndKey) {
+  test::TempDir tmp("sim-ds");
+  const fs::path dir = tmp.path() / "seq";
+  write_test_dataset(dir, test_rig(), false);
+  const fs::path yaml = dir / "mav0/cam1/sensor.yaml";
+  std::string text = test::read_text(yaml);
+  const size_t at = text.find("resolution: [64, 48]");
+  ASSERT_NE(at, std::string::npos);
+  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+  text.replace(at, 20, "resolution: [0, 0]");
+  test::write_text(yaml, text);
+  expect_input_error([&] { DatasetReader::open(dir.string()); },
+                     {"cam1/sensor.yaml:" + std::to_string(line) + ":", "key 'resolution'", "[8, 16384]"});
+}
+
+TEST(Dataset, SensorYamlScalarsThatAreNotNumbersNameTheKey) {
+  test::TempDir tmp("sim-ds");
+  const fs::path dir = tmp.path() / "seq";
+  write_test_dataset(dir, test_rig(), false);
+  const fs::path yaml = dir / "mav0/cam0/sensor.yaml";
+  const std::string text = test::read_text(yaml);
+  test::write_text(yaml, text + "rate_hz: fast\n");  // also a duplicate key: that is named first
+  expect_input_error([&] { DatasetReader::open(dir.string()); }, {"cam0/sensor.yaml", "rate_hz", "duplicate"});
+  std::string bad = text;
+  bad.replace(bad.find("stereo_partner: 1"), 17, "stereo_partner: x");
+  test::write_text(yaml, bad);
+  expect_input_error([&] { DatasetReader::open(dir.string()); }, {"cam0/sensor.yaml", "stereo_partner"});
+}
+
+TEST(Dataset, DirectoryInPlaceOfAFileIsNamed) {
+  test::TempDir tmp("sim-ds");
+  const fs::path dir = tmp.path() / "seq";
+  write_test_dataset(dir, test_rig(), false);
+  fs::remove(dir / "mav0/cam0/sensor.yaml");
+  fs::create_directories(dir / "mav0/cam0/sensor.yaml");
+  expect_input_error([&] { DatasetReader::open(dir.string()); }, {"cam0/sensor.yaml", "directory"});
+}
+
+// crc32 (PNG's polynomial), for hand-made PNG chunks.
+uint32_t png_crc(const std::string& bytes) {
+  uint32_t c = 0xFFFFFFFFu;
+  for (unsigned char b : bytes) {
+    c ^= b;
+    for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+  }
+  return c ^ 0xFFFFFFFFu;
+}
+std::string be32(uint32_t v) {
+  return {static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8), static_cast<char>(v)};
+}
+std::string png_chunk(const std::string& type, const std::string& data) {
+  return be32(static_cast<uint32_t>(data.size())) + type + data + be32(png_crc(type + data));
+}
+// A valid PNG header claiming w x h 8-bit grey pixels, with no image data worth the name.
+std::string png_claiming(uint32_t w, uint32_t h) {
+  const std::string ihdr = be32(w) + be32(h) + std::string("\x08\x00\x00\x00\x00", 5);
+  return std::string("\x89PNG\r\n\x1a\n", 8) + png_chunk("IHDR", ihdr) + png_chunk("IDAT", std::string(60, '\0')) +
+         png_chunk("IEND", "");
+}
+
+TEST(Dataset, HugeImageHeaderIsRefusedBeforeDecoding) {
+  test::TempDir tmp("sim-ds");
+  const fs::path dir = tmp.path() / "seq";
+  write_test_dataset(dir, test_rig(), false);
+  const fs::path png = dir / "mav0/cam1/data/50000000.png";
+  test::write_text(png, png_claiming(1000000, 1000000));
+  auto r = DatasetReader::open(dir.string());
+  MultiFrame f;
+  expect_input_error([&] { r->read_frame(1, &f); }, {"cam1/data/50000000.png", "1000000x1000000", "cam1/sensor.yaml"});
+  // Read alone (no calibration to compare with), the header is refused too.
+  expect_input_error([&] { read_image8(png.string()); }, {"50000000.png", "1000000x1000000"});
+}
+
+TEST(Dataset, KittiCalibrationNamesTheMissingMatrix) {
+  test::TempDir tmp("sim-kitti");
+  const fs::path dir = tmp.path();
+  fs::create_directories(dir / "image_0");
+  fs::create_directories(dir / "image_1");
+  write_png8((dir / "image_0/000000.png").string(), Image8(64, 48, 10));
+  write_png8((dir / "image_1/000000.png").string(), Image8(64, 48, 10));
+  test::write_text(dir / "calib.txt", "P0: 100 0 32 0 0 100 24 0 0 0 1 0\nP2: 100 0 32 0 0 100 24 0 0 0 1 0\n");
+  expect_input_error([&] { DatasetReader::open(dir.string()); }, {"calib.txt", "key 'P1'", "P1 is not given"});
+  test::write_text(dir / "calib.txt", "P0: 100 0 32 0 0 100 24 0 0 0 1 0\nP1: 100 0 32 -50 0 100 24 0 0 0 1 1e999\n");
+  expect_input_error([&] { DatasetReader::open(dir.string()); }, {"calib.txt:2", "P1", "1e999"});
+  test::write_text(dir / "calib.txt", "P0: 100 0 32 0 0 100 24 0 0 0 1 0\nP1: 100 0 32 -50 0 100 24 0 0 0 1 0\n");
+  test::write_text(dir / "times.txt", "0.0\nsoon\n");
+  write_png8((dir / "image_0/000001.png").string(), Image8(64, 48, 10));
+  write_png8((dir / "image_1/000001.png").string(), Image8(64, 48, 10));
+  expect_input_error([&] { DatasetReader::open(dir.string()); }, {"times.txt:2", "soon"});
+  test::write_text(dir / "times.txt", "0.1\n0.0\n");
+  expect_input_error([&] { DatasetReader::open(dir.string()); }, {"times.txt:2", "increase"});
 }
 
 }  // namespace

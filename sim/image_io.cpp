@@ -2,8 +2,13 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <mutex>
 #include <stdexcept>
 
 #include "core/error.hpp"
@@ -21,13 +26,53 @@ void write_mono(const std::string& path, const ImageT<P>& image, OIIO::TypeDesc 
     throw std::runtime_error("cannot write " + path + ": " + out->geterror());
 }
 
+constexpr int kMaxSide = 16384;
+
+// libpng, called by OpenImageIO, prints its own "libpng error: ..." lines on stderr around the one
+// error we report; fd 2 points at /dev/null while an image is opened and decoded. One reader at a
+// time holds it (the redirection is process-wide).
+class QuietStderr {
+ public:
+  QuietStderr() : lock_(mutex()) {
+    std::fflush(stderr);
+    saved_ = ::dup(2);
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, 2);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStderr() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      ::dup2(saved_, 2);
+      ::close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+  int saved_ = -1;
+};
+
 template <typename P>
 ImageT<P> read_mono(const std::string& path, OIIO::TypeDesc type) {
   if (!std::filesystem::exists(path)) throw InputError(path, 0, "", "image file not found");
+  if (std::filesystem::is_directory(path)) throw InputError(path, 0, "", "is a directory; expected an image file");
+  const QuietStderr quiet;
   auto in = OIIO::ImageInput::open(path);
   if (!in) throw InputError(path, 0, "", "cannot read the image: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
   const int w = spec.width, h = spec.height, nc = spec.nchannels;
+  // A corrupt header may claim any size; refuse before allocating for it.
+  if (w < 1 || h < 1 || nc < 1 || w > kMaxSide || h > kMaxSide || nc > 4)
+    throw InputError(path, 0, "", "an image of 1 to " + std::to_string(kMaxSide) + " pixels a side with 1 to 4 channels; "
+                     "its header says " + std::to_string(w) + "x" + std::to_string(h) + " with " + std::to_string(nc) +
+                     " channels");
   std::vector<P> buf(static_cast<size_t>(w) * h * nc);
   if (!in->read_image(0, 0, 0, nc, type, buf.data()))
     throw InputError(path, 0, "", "cannot decode the image: " + in->geterror());
@@ -56,6 +101,8 @@ ImageF read_image_float(const std::string& path) { return read_mono<float>(path,
 
 std::pair<int, int> read_image_size(const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(path, 0, "", "image file not found");
+  if (std::filesystem::is_directory(path)) throw InputError(path, 0, "", "is a directory; expected an image file");
+  const QuietStderr quiet;
   auto in = OIIO::ImageInput::open(path);
   if (!in) throw InputError(path, 0, "", "cannot read the image: " + OIIO::geterror());
   return {in->spec().width, in->spec().height};

@@ -82,6 +82,18 @@ TEST(Scenario, MistakesNameFileLineAndKey) {
   expect_input_error([] { load_scenario("", {"rig.hfov_deg=500"}); }, {"--set", "rig.hfov_deg"});
 }
 
+TEST(Scenario, DuplicateKeyInAScenarioFileIsRefused) {
+  test::TempDir tmp;
+  const auto f = tmp.path() / "s.yaml";
+  test::write_text(f, "duration_s: 2\nrig:\n  width: 64\n  height: 48\n  width: 96\n");
+  test::expect_input_error([&] { load_scenario(f.string()); }, {"s.yaml:5", "rig.width", "duplicate"});
+}
+
+TEST(Scenario, DirectoryAsScenarioPathIsNamed) {
+  test::TempDir tmp;
+  test::expect_input_error([&] { load_scenario(tmp.str()); }, {tmp.str(), "directory"});
+}
+
 TEST(Scenario, LoopFollowsTheScenesStreetGrid) {
   EXPECT_DOUBLE_EQ(from_text("scene:\n  block_m: 100\n").trajectory.block_m, 100.0);
   EXPECT_DOUBLE_EQ(from_text("scene:\n  block_m: 100\ntrajectory:\n  block_m: 100\n").trajectory.block_m, 100.0);

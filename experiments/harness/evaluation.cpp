@@ -63,7 +63,8 @@ EvalResult evaluate(const Trajectory& gt, const Trajectory& est, const EvalOptio
   r.dist_m = cumulative_distance(G);
   r.ate = compute_ate(G, P);
   r.rpe = compute_rpe(G, P, o.rpe);
-  if (r.rpe.pairs.empty()) r.warnings.push_back("no RPE pair at the requested delta");
+  if (r.rpe.pairs.empty())
+    r.warnings.push_back("no RPE pair at the requested delta: RPE is reported as null, not as an error of 0");
   r.kitti = compute_kitti_drift(G, P, o.kitti);
   if (!r.kitti.valid) r.warnings.push_back("KITTI drift: no segment fits in the path; reported as null");
   if (r.kitti.used_percent_fallback) {
@@ -120,6 +121,22 @@ EvalResult evaluate(const Trajectory& gt, const Trajectory& est, const EvalOptio
       if (best >= 0) ++joined;
     }
     r.per_frame.add_row(std::move(row));
+  }
+  if (frames) {
+    // frames.csv and the estimate come from one run: every pose has a row at its very stamp
+    // (1 us of slack: the table's stamps pass through a double).
+    size_t unmatched = 0;
+    int64_t first = 0;
+    for (const auto& s : est) {
+      const auto it = std::lower_bound(frame_t.begin(), frame_t.end(), s.t_ns - 1000);
+      if (it != frame_t.end() && std::llabs(*it - s.t_ns) <= 1000) continue;
+      if (unmatched++ == 0) first = s.t_ns;
+    }
+    if (unmatched > 0) {
+      r.warnings.push_back(std::to_string(unmatched) + " of " + std::to_string(est.size()) +
+                           " estimate poses have no frames.csv row at their timestamp (the first at t = " +
+                           seconds_text(first) + " s): the frames table may come from another run");
+    }
   }
   if (frames && joined < r.assoc.size()) {
     r.warnings.push_back(std::to_string(r.assoc.size() - joined) + " of " + std::to_string(r.assoc.size()) +
@@ -218,6 +235,13 @@ nlohmann::json to_json(const EvalResult& r) {
   put_stats("ate_rot", "deg", r.ate.rot_deg);
   put_stats("rpe_trans", "m", r.rpe.trans_m);
   put_stats("rpe_rot", "deg", r.rpe.rot_deg);
+  if (r.rpe.pairs.empty()) {
+    // No pair is no measurement: 0 would read as a perfect score.
+    for (const char* k : {"rpe_trans_rmse_m", "rpe_trans_mean_m", "rpe_trans_median_m", "rpe_trans_std_m",
+                          "rpe_trans_min_m", "rpe_trans_max_m", "rpe_rot_rmse_deg", "rpe_rot_mean_deg",
+                          "rpe_rot_median_deg", "rpe_rot_std_deg", "rpe_rot_min_deg", "rpe_rot_max_deg"})
+      j[k] = nullptr;
+  }
   j["rpe_delta"] = r.options.rpe.delta;
   j["rpe_delta_unit"] = r.options.rpe.unit == DeltaUnit::kFrames ? "frames" : "m";
   j["rpe_all_pairs"] = r.options.rpe.all_pairs;
@@ -259,7 +283,7 @@ nlohmann::json to_json(const EvalResult& r) {
   return j;
 }
 
-std::string summary_text(const EvalResult& r) {
+std::string summary_text(const EvalResult& r, bool with_warnings) {
   std::ostringstream s;
   s << "ground truth: " << r.gt_name << " (" << r.gt_format << ", " << r.gt_poses << " poses)\n";
   s << "estimate:     " << r.est_name << " (" << r.est_format << ", " << r.est_poses << " poses)\n";
@@ -275,8 +299,9 @@ std::string summary_text(const EvalResult& r) {
   s << "ATE rot [deg]:   rmse " << fmt(r.ate.rot_deg.rmse) << "  mean " << fmt(r.ate.rot_deg.mean) << "  max "
     << fmt(r.ate.rot_deg.max) << "\n";
   s << "RPE (delta " << r.options.rpe.delta << (r.options.rpe.unit == DeltaUnit::kFrames ? " frames" : " m")
-    << (r.options.rpe.all_pairs ? ", all pairs" : "") << ", " << r.rpe.pairs.size() << " pairs): trans rmse "
-    << fmt(r.rpe.trans_m.rmse) << " m, rot rmse " << fmt(r.rpe.rot_deg.rmse) << " deg\n";
+    << (r.options.rpe.all_pairs ? ", all pairs" : "") << ", " << r.rpe.pairs.size() << " pairs): ";
+  if (r.rpe.pairs.empty()) s << "n/a (no pair)\n";
+  else s << "trans rmse " << fmt(r.rpe.trans_m.rmse) << " m, rot rmse " << fmt(r.rpe.rot_deg.rmse) << " deg\n";
   if (r.kitti.valid) {
     s << "KITTI drift:     t_err " << fixed(r.kitti.t_err_pct, 3) << " %  r_err " << fmt(r.kitti.r_err_deg_per_m, 4)
       << " deg/m  (" << r.kitti.segments.size() << " segments)\n";
@@ -286,7 +311,8 @@ std::string summary_text(const EvalResult& r) {
   s << "end-point drift: " << fixed(r.endpoint.pct, 3) << " % of " << fixed(r.endpoint.path_m, 1) << " m\n";
   s << "tracking:        success " << fixed(100.0 * r.tracking.success_rate, 1) << " % (" << r.tracking.source
     << "), resets " << r.tracking.resets << ", lost intervals " << r.tracking.lost_intervals_ns.size() << "\n";
-  for (const auto& w : r.warnings) s << "warning: " << w << "\n";
+  if (with_warnings)
+    for (const auto& w : r.warnings) s << "warning: " << w << "\n";
   return s.str();
 }
 

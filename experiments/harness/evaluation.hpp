@@ -58,8 +58,8 @@ EvalResult evaluate_files(const EvalFiles& f, const EvalOptions& o);
 
 // JSON with the keys documented in docs/harness.md.
 nlohmann::json to_json(const EvalResult& r);
-// Human-readable summary (printed by `mcvo eval`).
-std::string summary_text(const EvalResult& r);
+// Human-readable summary (printed by `mcvo eval`, which prints the warnings on stderr instead).
+std::string summary_text(const EvalResult& r, bool with_warnings = true);
 // Markdown table, one row per (label, eval JSON).
 std::string markdown_table(const std::vector<std::pair<std::string, nlohmann::json>>& rows);
 // One header line + one row of the scalar JSON keys.

@@ -159,6 +159,52 @@ TEST(Evaluation, StraightPathWarnsThatRotationIsUndetermined) {
   EXPECT_NE(summary_text(r).find("warning: positions nearly collinear"), std::string::npos);
 }
 
+Trajectory circle(int n, double wobble = 0) {
+  Trajectory t;
+  for (int i = 0; i < n; ++i) {
+    const double a = 0.1 * i;
+    t.push_back({s_to_ns(a), SE3(Quat::Identity(), Vec3(std::cos(a) + wobble * std::sin(5 * a), std::sin(a), 0))});
+  }
+  return t;
+}
+
+TEST(Evaluation, RpeWithoutPairsIsNullNotAPerfectScore) {
+  EvalOptions o;
+  o.rpe.delta = 1000;  // more frames than the trajectories hold
+  const EvalResult r = evaluate(circle(20), circle(20, 0.01), o);
+  ASSERT_TRUE(r.rpe.pairs.empty());
+  const auto j = to_json(r);
+  EXPECT_TRUE(j["rpe_trans_rmse_m"].is_null());
+  EXPECT_TRUE(j["rpe_rot_rmse_deg"].is_null());
+  EXPECT_EQ(j["rpe_pairs"].get<int>(), 0);
+  bool warned = false;
+  for (const auto& w : r.warnings) warned |= w.find("no RPE pair") != std::string::npos;
+  EXPECT_TRUE(warned);
+  EXPECT_NE(summary_text(r).find("n/a"), std::string::npos);
+  EXPECT_NE(markdown_table({{"x", j}}).find("n/a"), std::string::npos);
+}
+
+TEST(Evaluation, FramesWhoseStampsMissTheEstimateWarn) {
+  const Trajectory gt = circle(30), est = circle(30, 0.01);
+  std::string same = "timestamp_ns,quality\n", other = same;
+  for (const auto& p : est) {
+    same += std::to_string(p.t_ns) + ",good\n";
+    other += std::to_string(p.t_ns + 3'000'000) + ",good\n";  // another run's clock: 3 ms apart
+  }
+  test::TempDir dir;
+  test::write_text(dir.path() / "same.csv", same);
+  test::write_text(dir.path() / "other.csv", other);
+  const Table ts = Table::read_csv((dir.path() / "same.csv").string());
+  const Table to = Table::read_csv((dir.path() / "other.csv").string());
+  auto warned = [](const EvalResult& r) {
+    for (const auto& w : r.warnings)
+      if (w.find("another run") != std::string::npos) return true;
+    return false;
+  };
+  EXPECT_FALSE(warned(evaluate(gt, est, EvalOptions{}, &ts)));
+  EXPECT_TRUE(warned(evaluate(gt, est, EvalOptions{}, &to)));
+}
+
 TEST(Evaluation, PlotScriptsWritePngs) {
   if (!std::filesystem::exists("/usr/bin/python3") ||
       std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0) {

@@ -218,6 +218,11 @@ GmmModel fit_gmm(const MatrixXd& X, const std::vector<std::string>& columns, con
   const int n = static_cast<int>(X.rows()), d = static_cast<int>(X.cols());
   if (static_cast<int>(columns.size()) != d) throw InputError(source, 0, "columns", "one name per column");
   if (d < 1) throw InputError(source, 0, "columns", "at least one column");
+  // A repeated column makes every covariance singular: refuse it instead of fitting noise.
+  for (int a = 0; a < d; ++a)
+    for (int b = a + 1; b < d; ++b)
+      if (columns[a] == columns[b])
+        throw InputError(source, 0, "columns", "distinct column names; '" + columns[a] + "' is given twice");
   if (!X.allFinite()) throw InputError(source, 0, "gmm", "finite values in every chosen column");
   const int need = o.k * (d + 1);
   if (n < need) {

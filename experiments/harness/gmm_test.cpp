@@ -131,6 +131,13 @@ TEST(Gmm, DuplicatedRowsAreAClearError) {
                            {"frames.csv", "distinct", "duplicated"});
 }
 
+TEST(Gmm, RepeatedColumnIsAClearError) {
+  MatrixXd X = sample(three_components(), 200, 1);
+  X.col(1) = X.col(0);
+  test::expect_input_error([&] { fit_gmm(X, {"num_observations", "num_observations", "rot_err_deg"}, GmmOptions{}, "frames.csv"); },
+                           {"frames.csv", "columns", "num_observations", "twice"});
+}
+
 TEST(Gmm, TooFewRowsIsAClearError) {
   const MatrixXd X = sample(three_components(), 15, 1);  // K=4, d=3 needs 16
   test::expect_input_error([&] { fit_gmm(X, kCols, GmmOptions{}, "frames.csv"); },

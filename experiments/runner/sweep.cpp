@@ -22,14 +22,34 @@ std::string resolve(const fs::path& base_dir, const std::string& p) {
   return (path.is_absolute() ? path : (base_dir / path)).lexically_normal().string();
 }
 
-std::vector<std::string> read_strings(ConfigReader& r, const std::string& key, const std::string& meaning) {
+int node_line(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
+
+// lines (if given) receives the line of the list and of each entry under "<path>" and "<path>[i]".
+std::vector<std::string> read_strings(ConfigReader& r, const std::string& key, const std::string& meaning,
+                                      std::map<std::string, int>* lines = nullptr) {
   std::vector<std::string> out;
   const YAML::Node n = r.raw(key);  // marks the key used even when it is empty
   if (!n.IsDefined() || n.IsNull()) return out;
   if (!n.IsSequence()) r.fail(key, "a list of " + meaning);
+  if (lines) (*lines)[r.path(key)] = r.line_of(key);
   for (const auto& e : n) {
     if (!e.IsScalar()) r.fail(key, "a list of " + meaning + " (scalars)");
+    if (lines) (*lines)[r.path(key) + "[" + std::to_string(out.size()) + "]"] = node_line(e);
     out.push_back(e.as<std::string>());
+  }
+  return out;
+}
+
+// Override lists ("key.path=value") are checked for their form here, where the line is known.
+std::vector<std::string> read_assignments(ConfigReader& r, const std::string& key, const std::string& meaning,
+                                          std::map<std::string, int>* lines) {
+  std::vector<std::string> out = read_strings(r, key, meaning, lines);
+  for (size_t i = 0; i < out.size(); ++i) {
+    const size_t eq = out[i].find('=');
+    if (eq == std::string::npos || eq == 0) {
+      const std::string k = r.path(key) + "[" + std::to_string(i) + "]";
+      throw InputError(r.file(), (*lines)[k], k, "an override key.path=value, got '" + out[i] + "'");
+    }
   }
   return out;
 }
@@ -41,7 +61,7 @@ CameraSet first_n(int n) {
   return c;
 }
 
-std::vector<CameraSet> read_camera_sets(ConfigReader& r, const std::string& file) {
+std::vector<CameraSet> read_camera_sets(ConfigReader& r, const std::string& file, std::map<std::string, int>& lines) {
   std::vector<CameraSet> out;
   const YAML::Node n = r.raw("cameras");
   if (!n.IsSequence() || n.size() == 0) {
@@ -50,6 +70,7 @@ std::vector<CameraSet> read_camera_sets(ConfigReader& r, const std::string& file
   for (size_t i = 0; i < n.size(); ++i) {
     const YAML::Node e = n[i];
     const std::string where = "cameras[" + std::to_string(i) + "]";
+    lines[where] = node_line(e);
     if (e.IsScalar()) {
       const std::string s = e.as<std::string>();
       if (s == "all") {
@@ -155,28 +176,32 @@ SweepSpec load_sweep(const std::string& path, const std::vector<std::string>& ov
   s.name = fs::path(path).stem().string();
   r.read("name", s.name, "name of the sweep (titles, default work folder)");
   r.read("scenario", s.scenario, "base scenario file, relative to this file");
+  s.lines["scenario"] = r.line_of("scenario");
   s.scenario = resolve(base, s.scenario);
-  s.set = read_strings(r, "set", "key=value overrides applied to every dataset");
+  s.set = read_assignments(r, "set", "key=value overrides applied to every dataset", &s.lines);
   if (r.has("scenarios")) {
     const YAML::Node vs = r.raw("scenarios");
     if (!vs.IsSequence() || vs.size() == 0) r.fail("scenarios", "a non-empty list of {name, file, set}");
     s.scenarios.clear();
     for (size_t i = 0; i < vs.size(); ++i) {
-      ConfigReader v(vs[i], path, "scenarios[" + std::to_string(i) + "]");
+      const std::string where = "scenarios[" + std::to_string(i) + "]";
+      ConfigReader v(vs[i], path, where);
       ScenarioVariant sv;
       sv.name = "";
+      s.lines[where] = node_line(vs[i]);
       v.read("name", sv.name, "name of the scenario variant");
       v.read("file", sv.file, "scenario file of this variant, relative to the sweep file ('' = scenario)");
+      s.lines[where + ".file"] = v.line_of("file");
       sv.file = resolve(base, sv.file);
-      sv.set = read_strings(v, "set", "key=value overrides of this variant");
+      sv.set = read_assignments(v, "set", "key=value overrides of this variant", &s.lines);
       if (!safe_name(sv.name)) v.fail("name", "a name of letters, digits, '_', '-', '.'");
       v.finish();
       s.scenarios.push_back(sv);
     }
   }
-  s.lightings = read_strings(r, "lighting", "lightings (day|nir|unlit)");
-  s.trajectories = read_strings(r, "trajectory", "trajectory presets");
-  for (const auto& seed : read_strings(r, "seed", "seeds")) {
+  s.lightings = read_strings(r, "lighting", "lightings (day|nir|unlit)", &s.lines);
+  s.trajectories = read_strings(r, "trajectory", "trajectory presets", &s.lines);
+  for (const auto& seed : read_strings(r, "seed", "seeds", &s.lines)) {
     try {
       size_t used = 0;
       const long long v = std::stoll(seed, &used);
@@ -186,12 +211,13 @@ SweepSpec load_sweep(const std::string& path, const std::vector<std::string>& ov
       r.fail("seed", "a list of non-negative integers, got '" + seed + "'");
     }
   }
-  if (r.has("cameras")) s.camera_sets = read_camera_sets(r, path);
+  if (r.has("cameras")) s.camera_sets = read_camera_sets(r, path, s.lines);
   {
     ConfigReader vo = r.child("vo", "options passed to `mcvo run`");
     vo.read("config", s.vo_config, "vo.yaml for --config, relative to this file ('' = defaults)");
+    s.lines["vo.config"] = vo.line_of("config");
     s.vo_config = resolve(base, s.vo_config);
-    s.vo_set = read_strings(vo, "set", "key=value overrides for the VO");
+    s.vo_set = read_assignments(vo, "set", "key=value overrides for the VO", &s.lines);
     vo.read("overlay_every", s.overlay_every, "write point overlays every N-th frame (0 = none)", 0, 1000000);
     vo.finish();
   }
@@ -200,10 +226,13 @@ SweepSpec load_sweep(const std::string& path, const std::vector<std::string>& ov
     if (!es.IsSequence() || es.size() == 0) r.fail("evals", "a non-empty list of {name, gt, align, assoc, plots}");
     s.evals.clear();
     for (size_t i = 0; i < es.size(); ++i) {
-      ConfigReader e(es[i], path, "evals[" + std::to_string(i) + "]");
+      const std::string where = "evals[" + std::to_string(i) + "]";
+      ConfigReader e(es[i], path, where);
+      s.lines[where] = node_line(es[i]);
       EvalSpec ev;
       e.read("name", ev.name, "name of the evaluation (file suffix)");
       e.read("gt", ev.gt, "reference inside the dataset ('' = its ground truth, e.g. mocap.tum)");
+      s.lines[where + ".gt"] = e.line_of("gt") > 0 ? e.line_of("gt") : node_line(es[i]);
       e.read("align", ev.align, "alignment", {"se3", "sim3", "first", "none"});
       e.read("assoc", ev.assoc, "timestamp association", {"nearest", "interp"});
       e.read("plots", ev.plots, "write error plots for every run");
@@ -221,6 +250,108 @@ SweepSpec load_sweep(const std::string& path, const std::vector<std::string>& ov
   r.finish();
   if (const auto err = s.check(); !err.empty()) throw InputError(path, 0, "", err);
   return s;
+}
+
+namespace {
+
+int line_of(const SweepSpec& spec, const std::string& key) {
+  const auto it = spec.lines.find(key);
+  return it == spec.lines.end() ? 0 : it->second;
+}
+
+[[noreturn]] void fail_at(const SweepSpec& spec, const std::string& key, const std::string& expected) {
+  // Fall back to the list holding an entry ("set[2]" -> "set") when only that has a line.
+  std::string k = key;
+  int line = line_of(spec, k);
+  for (size_t br = k.rfind('['); line == 0 && br != std::string::npos; br = k.rfind('[')) {
+    k = k.substr(0, br);
+    line = line_of(spec, k);
+  }
+  throw InputError(spec.file, line, key, expected);
+}
+
+// The entry of an override list that an error from loading the scenario points at: the
+// assignment itself (a malformed one) or the one whose key path the error names.
+std::string blamed_entry(const std::vector<std::string>& set, const std::string& list_key, const InputError& e) {
+  for (size_t i = set.size(); i-- > 0;) {
+    const std::string k = set[i].substr(0, set[i].find('='));
+    const std::string& ek = e.key();
+    const bool same = set[i] == ek || k == ek;
+    const bool nested = ek.rfind(k + ".", 0) == 0 || ek.rfind(k + "[", 0) == 0 || k.rfind(ek + ".", 0) == 0;
+    if (same || nested) return list_key + "[" + std::to_string(i) + "]";
+  }
+  return list_key;
+}
+
+void probe_or_blame(const SweepSpec& spec, const ScenarioProbe& probe, const std::string& file,
+                    const std::vector<std::string>& set, const std::function<std::string(const InputError&)>& key_of,
+                    ScenarioFacts* facts = nullptr) {
+  try {
+    const ScenarioFacts f = probe(file, set);
+    if (facts) *facts = f;
+  } catch (const InputError& e) {
+    fail_at(spec, key_of(e), std::string("the scenario does not load: ") + e.what());
+  }
+}
+
+// Files a rendered dataset holds that an evaluation may use as its reference.
+bool dataset_has(const std::string& rel, const ScenarioFacts& facts) {
+  if (rel == "mocap.tum") return facts.mocap;
+  return rel == "groundtruth.tum" || rel == "mav0/state_groundtruth_estimate0/data.csv";
+}
+
+}  // namespace
+
+void validate_sweep(const SweepSpec& spec, const ScenarioProbe& probe) {
+  if (const auto err = spec.check(); !err.empty()) throw InputError(spec.file, 0, "", err);
+  if (!spec.vo_config.empty() && !fs::is_regular_file(spec.vo_config))
+    fail_at(spec, "vo.config", "an existing VO config file; not found: " + spec.vo_config);
+  const SweepGrid grid = expand_grid(spec);
+  for (size_t vi = 0; vi < spec.scenarios.size(); ++vi) {
+    const ScenarioVariant& v = spec.scenarios[vi];
+    const std::string where = "scenarios[" + std::to_string(vi) + "]";
+    const std::string file = v.file.empty() ? spec.scenario : v.file;
+    const std::string file_key = v.file.empty() ? "scenario" : where + ".file";
+    if (!fs::is_regular_file(file)) fail_at(spec, file_key, "an existing scenario file; not found: " + file);
+    // Layer by layer, so that the first layer that fails is the one named.
+    probe_or_blame(spec, probe, file, {}, [&](const InputError&) { return file_key; });
+    probe_or_blame(spec, probe, file, spec.set, [&](const InputError& e) { return blamed_entry(spec.set, "set", e); });
+    std::vector<std::string> both = spec.set;
+    both.insert(both.end(), v.set.begin(), v.set.end());
+    probe_or_blame(spec, probe, file, both,
+                   [&](const InputError& e) { return blamed_entry(v.set, where + ".set", e); });
+    for (const DatasetPoint& d : grid.datasets) {
+      if (d.variant != v.name) continue;
+      ScenarioFacts facts;
+      probe_or_blame(spec, probe, d.scenario_file, d.set, [&](const InputError& e) {
+        // Only the grid axes are new in this layer.
+        if (!d.trajectory.empty() && e.key().rfind("trajectory", 0) == 0) return std::string("trajectory");
+        if (!d.lighting.empty() && e.key() == "lighting") return std::string("lighting");
+        return std::string(!d.seed.empty() ? "seed" : !d.trajectory.empty() ? "trajectory" : "lighting");
+      }, &facts);
+      for (size_t ci = 0; ci < spec.camera_sets.size(); ++ci) {
+        const CameraSet& c = spec.camera_sets[ci];
+        const bool count = !c.cameras.empty() && c.name == std::to_string(c.cameras.size());
+        for (const int idx : c.cameras)
+          if (idx >= facts.cameras)
+            fail_at(spec, "cameras[" + std::to_string(ci) + "]",
+                    (count ? "at most " + std::to_string(facts.cameras) + " cameras, got " + c.name
+                           : "camera indices below " + std::to_string(facts.cameras) + ", got " + std::to_string(idx)) +
+                        ": the rig of dataset " + d.id + " (" + d.scenario_file + ") has " +
+                        std::to_string(facts.cameras) + " camera(s)");
+      }
+      for (size_t ei = 0; ei < spec.evals.size(); ++ei) {
+        const std::string& gt = spec.evals[ei].gt;
+        if (gt.empty()) continue;
+        const bool ok = fs::path(gt).is_absolute() ? fs::is_regular_file(gt) : dataset_has(fs::path(gt).lexically_normal().string(), facts);
+        if (!ok)
+          fail_at(spec, "evals[" + std::to_string(ei) + "].gt",
+                  "a reference the dataset " + d.id + " will hold (groundtruth.tum, "
+                  "mav0/state_groundtruth_estimate0/data.csv, or mocap.tum when mocap.enabled is true) "
+                  "or an existing absolute path; got '" + gt + "'");
+      }
+    }
+  }
 }
 
 SweepGrid expand_grid(const SweepSpec& spec) {

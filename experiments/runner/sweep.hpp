@@ -4,6 +4,8 @@
 // one or more evaluations. The grid becomes runner Jobs; nothing here runs anything.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -52,6 +54,9 @@ struct SweepSpec {
   int overlay_every = 0;                  // > 0: `mcvo run --overlays <run>/overlays --overlay-every N`
   std::vector<EvalSpec> evals = {EvalSpec{}};
   PlotSpec plot;
+  // 1-based line in `file` of each key path read ("scenario", "set[0]", "scenarios[1].file",
+  // "cameras[2]", "evals[0].gt", ...), for messages about values that are only checked later.
+  std::map<std::string, int> lines;
   std::string check() const;  // names the field and what is wrong; "" if fine
 };
 
@@ -59,6 +64,20 @@ struct SweepSpec {
 // overrides ("key=value", YAML values) are applied to the file first (`mcvo sweep --set`).
 // Unknown keys and bad values throw InputError naming file, line and key.
 SweepSpec load_sweep(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// What validating a sweep needs to know of one scenario loaded with its overrides.
+struct ScenarioFacts {
+  int cameras = 0;     // rig size
+  bool mocap = false;  // the dataset will hold mocap.tum
+};
+// Loads a scenario file with --set overrides as `mcvo render` would, throwing its InputError.
+using ScenarioProbe = std::function<ScenarioFacts(const std::string& file, const std::vector<std::string>& set)>;
+
+// Everything a sweep's jobs would trip over, before the first job: every scenario loads with the
+// sweep's, the variant's and the grid's overrides, every camera subset fits its rig, every
+// evals ground truth will be in the dataset, vo.config exists. Throws InputError naming the
+// sweep file, the line and key at fault, and the underlying message.
+void validate_sweep(const SweepSpec& spec, const ScenarioProbe& probe);
 
 struct DatasetPoint {
   std::string id;          // e.g. base_day_loop_s1

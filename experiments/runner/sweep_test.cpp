@@ -185,6 +185,80 @@ TEST(SweepFile, MistakesNameFileLineAndKey) {
   test::expect_input_error([&] { load_sweep(f); }, {"scenario"});
 }
 
+// A stand-in for loading a scenario: a 2-camera rig without mocap; "rig.bogus=..." is an unknown
+// key and "mocap.enabled=true" turns mocap on, as load_scenario would have it.
+ScenarioFacts fake_probe(const std::string& file, const std::vector<std::string>& set) {
+  ScenarioFacts f{2, false};
+  for (const auto& a : set) {
+    if (a.rfind("rig.bogus", 0) == 0) throw InputError(file + " (or --set)", 0, "rig.bogus", "unknown key");
+    if (a == "mocap.enabled=true") f.mocap = true;
+  }
+  return f;
+}
+
+struct SweepFixture {
+  TempDir tmp;
+  std::string sweep;
+  explicit SweepFixture(const std::string& body) {
+    write_text(tmp.path() / "base.yaml", "duration_s: 1\n");
+    sweep = (tmp.path() / "s.yaml").string();
+    write_text(sweep, "scenario: base.yaml\n" + body);
+  }
+  void validate() const { validate_sweep(load_sweep(sweep), fake_probe); }
+};
+
+TEST(SweepValidate, AGoodSweepPassesAndEveryDatasetIsLoaded) {
+  SweepFixture f("set: [mocap.enabled=true]\nlighting: [day, nir]\ncameras: [1, 2]\n"
+                 "evals: [{name: gt}, {name: m, gt: mocap.tum}]\n");
+  int calls = 0;
+  validate_sweep(load_sweep(f.sweep), [&](const std::string& file, const std::vector<std::string>& set) {
+    ++calls;
+    return fake_probe(file, set);
+  });
+  EXPECT_EQ(calls, 3 + 2);  // three layers of the one variant, then each of the two datasets
+}
+
+TEST(SweepValidate, MissingScenarioNamesSweepFileLineAndKey) {
+  SweepFixture f("cameras: [1]\n");
+  write_text(f.sweep, "name: x\nscenario: nope.yaml\n");
+  test::expect_input_error([&] { f.validate(); }, {"s.yaml:2", "key 'scenario'", "nope.yaml"});
+}
+
+TEST(SweepValidate, SetEntryWithoutEqualsIsRefusedWhenLoading) {
+  SweepFixture f("set:\n  - duration_s=2\n  - rig.width\n");
+  test::expect_input_error([&] { load_sweep(f.sweep); }, {"s.yaml:4", "set[1]", "key.path=value"});
+  SweepFixture g("scenarios:\n  - {name: a, set: [x]}\n");
+  test::expect_input_error([&] { load_sweep(g.sweep); }, {"s.yaml:3", "scenarios[0].set[0]"});
+  SweepFixture h("vo: {set: [=3]}\n");
+  test::expect_input_error([&] { load_sweep(h.sweep); }, {"s.yaml:2", "vo.set[0]"});
+}
+
+TEST(SweepValidate, UnknownSetKeyNamesTheEntry) {
+  SweepFixture f("set:\n  - duration_s=2\n  - rig.bogus=1\n");
+  test::expect_input_error([&] { f.validate(); }, {"s.yaml:4", "set[1]", "rig.bogus", "unknown key"});
+  SweepFixture g("scenarios:\n  - {name: a}\n  - {name: b, set: [rig.bogus=2]}\n");
+  test::expect_input_error([&] { g.validate(); }, {"s.yaml:4", "scenarios[1].set[0]", "rig.bogus"});
+}
+
+TEST(SweepValidate, CameraSubsetBeyondTheRigIsRefused) {
+  SweepFixture f("cameras: [1, 5]\n");
+  test::expect_input_error([&] { f.validate(); }, {"s.yaml:2", "cameras[1]", "2 camera(s)"});
+  SweepFixture g("cameras:\n  - {name: side, cameras: [0, 3]}\n");
+  test::expect_input_error([&] { g.validate(); }, {"s.yaml:3", "cameras[0]", "got 3"});
+}
+
+TEST(SweepValidate, MissingEvalsGroundTruthIsRefused) {
+  SweepFixture f("evals:\n  - {name: gt}\n  - {name: m, gt: mocap.tum}\n");
+  test::expect_input_error([&] { f.validate(); }, {"s.yaml:4", "evals[1].gt", "mocap.enabled"});
+  SweepFixture g("evals:\n  - {name: x, gt: other.tum}\n");
+  test::expect_input_error([&] { g.validate(); }, {"s.yaml:3", "evals[0].gt", "other.tum"});
+}
+
+TEST(SweepValidate, MissingVoConfigIsRefused) {
+  SweepFixture f("vo:\n  config: nope_vo.yaml\n");
+  test::expect_input_error([&] { f.validate(); }, {"s.yaml:3", "vo.config", "nope_vo.yaml"});
+}
+
 // The sweep files shipped in the repository load and expand to the documented grids.
 TEST(SweepFile, ShippedSweepsLoad) {
   const auto src = test::source_dir();
