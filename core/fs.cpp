@@ -65,12 +65,14 @@ std::atomic<bool> g_cleaning_up{false};
 [[noreturn]] void clean_up_and_exit(int sig) {
   g_cleaning_up = true;
   registry().mutex.lock();  // held until _exit
-  for (const std::string& p : registry().paths) {
-    // Other threads may still be writing into the folder: retry until it is gone.
-    for (int attempt = 0; attempt < 5; ++attempt) {
+  // Other threads keep running until then: one may be between two files and recreate a folder
+  // (create_directories) before it blocks on the lock at its next file. So remove, give them a
+  // moment to reach the lock, remove again.
+  for (int pass = 0; pass < 3; ++pass) {
+    if (pass > 0) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    for (const std::string& p : registry().paths) {
       std::error_code ec;
       fs::remove_all(p, ec);
-      if (!fs::exists(fs::symlink_status(p, ec))) break;
     }
   }
   const std::string msg = std::string("mcvo: interrupted by ") + (sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP") +
@@ -156,9 +158,10 @@ bool has_legacy_file(const fs::path& dir, const std::vector<std::string>& names)
 }  // namespace
 
 void write_file_atomic(const fs::path& path, const std::string& content) {
-  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  // Registered first: once the signal thread cleans up, this blocks before recreating a folder.
   const fs::path tmp = path.string() + ".tmp-" + unique_suffix();
   register_staging(tmp);
+  if (path.has_parent_path()) fs::create_directories(path.parent_path());
   {
     std::ofstream f(tmp, std::ios::binary);
     if (!f) {
