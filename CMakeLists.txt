@@ -43,12 +43,24 @@ function(mcvo_add_test target)
                        PROPERTIES TIMEOUT 600)
 endfunction()
 
+# mcvo_add_forced_isa_run(target EMBREE isa SHADING isa): the whole test executable once more as one
+# ctest, <prefix>forced_isa.<embree isa>, with the renderer's SIMD paths forced lower through the
+# environment (renderer/isa.hpp). Forcing a lower ISA works on any x86-64 CPU, so a machine with
+# AVX-512 also runs what machines with only AVX2 or SSE run.
+function(mcvo_add_forced_isa_run target)
+  cmake_parse_arguments(ARG "" "PREFIX;EMBREE;SHADING" "" ${ARGN})
+  set(name ${ARG_PREFIX}forced_isa.${ARG_EMBREE})
+  add_test(NAME ${name} COMMAND ${target})
+  set_tests_properties(${name} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 900
+    ENVIRONMENT "MCVO_EMBREE_ISA=${ARG_EMBREE};MCVO_SHADING_ISA=${ARG_SHADING}")
+endfunction()
+
 # libFuzzer targets (tests/fuzz, clang only, own build folder: scripts/fuzz). Only the libraries the
 # parsers live in are configured, instrumented, and built; no unit tests, renderer or VO.
 option(MCVO_FUZZ "Build the libFuzzer targets in tests/fuzz (clang++; see tests/fuzz/README.md)" OFF)
 if(MCVO_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
-                      -fno-omit-frame-pointer -g)
+                      -fno-omit-frame-pointer -g -UNDEBUG)  # assertions on: one failing is a finding
   add_link_options(-fsanitize=address,undefined)
   function(mcvo_add_test target)
   endfunction()

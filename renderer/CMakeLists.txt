@@ -23,15 +23,6 @@ mcvo_add_test(mcvo_renderer_tests PREFIX renderer.
   SOURCES ${MCVO_RENDERER_TESTS}
   LIBS mcvo::renderer)
 
-# The ISA matrix in ctest: the whole renderer suite once more with Embree and our shading
-# dispatch forced to lower ISAs (possible on any x86-64 CPU), so that a machine with AVX-512
-# also runs the paths of AVX2 and SSE machines. One ctest name per forced ISA.
-foreach(forced "avx2:avx2" "sse4.2:sse2")
-  string(REPLACE ":" ";" pair ${forced})
-  list(GET pair 0 embree_isa)
-  list(GET pair 1 shading_isa)
-  add_test(NAME renderer.forced_isa.${embree_isa} COMMAND mcvo_renderer_tests)
-  set_tests_properties(renderer.forced_isa.${embree_isa} PROPERTIES
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 900
-    ENVIRONMENT "MCVO_EMBREE_ISA=${embree_isa};MCVO_SHADING_ISA=${shading_isa}")
-endforeach()
+# The ISA matrix in ctest: the whole renderer suite again forced to avx2 and to sse4.2 / sse2.
+mcvo_add_forced_isa_run(mcvo_renderer_tests PREFIX renderer. EMBREE avx2 SHADING avx2)
+mcvo_add_forced_isa_run(mcvo_renderer_tests PREFIX renderer. EMBREE sse4.2 SHADING sse2)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <numeric>
@@ -230,6 +231,11 @@ void run_vo(const RunArgs& a) {
   j["simd"] = {{"vo_compiled_isa", renderer::compiled_baseline_isa()},
                {"cpu_best_isa", renderer::cpu_best_isa()},
                {"cpu", renderer::cpu_model_name()}};
+  // A rendered dataset says which SIMD paths made its images (docs/dataset.md, render.json).
+  if (std::ifstream rf(fs::path(a.dataset) / "render.json"); rf) {
+    const nlohmann::json render_info = nlohmann::json::parse(rf, nullptr, /*allow_exceptions=*/false);
+    if (!render_info.is_discarded()) j["simd"]["dataset_render"] = render_info;
+  }
   const int tracked = good + bad;
   std::vector<std::string> warnings;
   std::string no_pose_reason;
