@@ -102,7 +102,8 @@ def main():
                 for init in ("paper", "kmeans++"):
                     js = os.path.join(gmm_dir, f"{lighting}_{camset}_{init}.json")
                     g = [steps, "gmm", os.path.join(work, "runs", tr, "perframe_gt.csv"), "--k", "4", "--init", init,
-                         "--test", os.path.join(work, "runs", te, "perframe_gt.csv"), "--json", js]
+                         "--test", os.path.join(work, "runs", te, "perframe_gt.csv"), "--json", js,
+                         "--force"]  # the study's own model files, rewritten on every rerun
                     print("study:", " ".join(g), flush=True)
                     res = subprocess.run(g, capture_output=True, text=True)
                     if res.returncode != 0:
