@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/error.hpp"
 #include "core/fs.hpp"
 #include "experiments/runner/process.hpp"
 
@@ -211,6 +212,14 @@ std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const RunnerOptio
     outcome[i].id = jobs[i].id;
     remove_stale_staging(jobs[i].dir);
     const auto rec = read_job_record(jobs[i].dir);
+    // A job replaces its folder when it runs: never one that no job made (no job.json).
+    std::error_code ec;
+    const fs::path& dir = jobs[i].dir;
+    if (!rec && fs::exists(fs::symlink_status(dir, ec)) && !fs::exists(dir / kRecordName, ec) &&
+        !(fs::is_directory(dir, ec) && fs::is_empty(dir, ec)))
+      throw InputError(dir.string(), 0, "",
+                       "exists and is not a job folder (no " + std::string(kRecordName) +
+                           "): mcvo never deletes what it did not create; move it away or choose another --work");
     if (rec && rec->id == jobs[i].id && rec->commands == planned_commands(jobs[i]) &&
         (rec->status == "ok" || !options.retry_failed)) {
       state[i] = State::kFinished;

@@ -144,6 +144,16 @@ TEST(JobQueue, FolderWithUnreadableRecordIsRedone) {
   EXPECT_TRUE(fs::exists(dir / "ok"));
 }
 
+TEST(JobQueue, ForeignFolderAtAJobPathIsRefusedNotDeleted) {
+  TempDir tmp;
+  const fs::path dir = tmp.path() / "a";
+  test::write_text(dir / "notes.txt", "a user's file");
+  Job j{"a", dir, {}, {sh("w", "touch {out}/ok")}};
+  test::expect_input_error([&] { run_jobs({j}, RunnerOptions{}); }, {dir.string(), "not a job folder"});
+  EXPECT_EQ(read_text(dir / "notes.txt"), "a user's file");
+  EXPECT_FALSE(fs::exists(dir / "ok"));
+}
+
 TEST(JobQueue, KilledRunnerLeavesNoFinishedFolderAndResumes) {
   TempDir tmp;
   const fs::path started = tmp.path() / "started";
