@@ -155,3 +155,30 @@ TEST(Config, KeyDocsToYamlNestsKeysAndKeepsTypes) {
 
 }  // namespace
 }  // namespace mcvo
+
+// Regressions found by fuzzing (tests/fuzz/regressions/fuzz_scenario-*): aliases that make the
+// document a cycle overflowed the stack of every walk over it; aliases of aliases multiplied it.
+namespace mcvo {
+namespace {
+
+TEST(Config, FuzzRegressionAliasCycleIsAnInputError) {
+  test::expect_input_error([] { parse_yaml_string("a: &x [*x]\n", "cycle.yaml"); }, {"cycle.yaml:1", "a[0]", "cycle"});
+  test::expect_input_error([] { parse_yaml_string("scene: &x {a: *x}\n", "cycle.yaml"); }, {"scene.a", "cycle"});
+  YAML::Node root = parse_yaml_string("lighting: day\n", "s.yaml");
+  test::expect_input_error([&] { apply_overrides(root, {"scene=&x [*x]"}); }, {"--set", "scene[0]", "cycle"});
+  // An alias used twice without a cycle stays valid.
+  EXPECT_NO_THROW(parse_yaml_string("a: &x [1, 2]\nb: *x\nc: [*x, *x]\n", "dag.yaml"));
+}
+
+TEST(Config, FuzzRegressionAliasExpansionIsBounded) {
+  std::string text = "scene:\n  l0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+  for (int i = 1; i < 9; ++i) {
+    text += "  l" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) text += (k ? ", *a" : "*a") + std::to_string(i - 1);
+    text += "]\n";
+  }
+  test::expect_input_error([&] { parse_yaml_string(text, "laughs.yaml"); }, {"laughs.yaml", "aliases expanded"});
+}
+
+}  // namespace
+}  // namespace mcvo
