@@ -1,5 +1,6 @@
 #include "renderer/stream.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "core/error.hpp"
@@ -46,14 +47,22 @@ RenderedStream::RenderedStream(const Scenario& scenario, const StreamOptions& op
   for (const Vec3& p : I.trajectory->centreline(5.0)) region.extend(p);
   I.renderer = std::make_unique<Renderer>(scenes::build_scene(I.settings.scene, region), scenario.rig, lighting,
                                           I.settings);
-  const SE3 T0 = I.trajectory->T_world_body(0);
-  for (const RigCamera& c : scenario.rig.cameras) {
-    const Vec3 centre = (T0 * c.T_body_cam).translation();
-    if (I.renderer->inside_geometry(centre))
-      throw InputError(scenario.file, 0, "rig",
-                       "camera " + c.name + " outside scene geometry at t = 0, but its centre " +
-                           "(" + std::to_string(centre.x()) + ", " + std::to_string(centre.y()) + ", " +
-                           std::to_string(centre.z()) + ") lies inside a solid");
+  // Every camera centre outside solids along the whole drive, not only at t = 0: at every frame
+  // and at least every 20 ms between frames, so a path through a thin wall is caught too.
+  const std::vector<int64_t> frames = scenario.frame_times_ns();
+  const int64_t step = std::min<int64_t>(20'000'000, frames.size() > 1 ? frames[1] - frames[0] : 20'000'000);
+  const int64_t end = frames.empty() ? 0 : frames.back();
+  for (int64_t t = 0; t <= end; t = (t == end ? end + 1 : std::min(end, t + step))) {
+    const SE3 T = I.trajectory->T_world_body(t);
+    for (const RigCamera& c : scenario.rig.cameras) {
+      const Vec3 centre = (T * c.T_body_cam).translation();
+      if (I.renderer->inside_geometry(centre))
+        throw InputError(scenario.file, 0, t == 0 ? "rig" : "trajectory",
+                         "every camera outside scene geometry, but at t = " + format_number(ns_to_s(t)) +
+                             " s camera " + c.name + " has its centre (" + std::to_string(centre.x()) + ", " +
+                             std::to_string(centre.y()) + ", " + std::to_string(centre.z()) +
+                             ") inside a solid");
+    }
   }
   I.scenario.rig.illuminators = I.renderer->illuminators();
   I.sensor = std::make_unique<Sensor>(I.settings.sensor, I.renderer->band());

@@ -81,5 +81,19 @@ TEST(RenderedStream, RejectsACameraInsideAWallAtTheStart) {
   test::expect_input_error([&] { RenderedStream s(small({box})); }, {"rig", "inside"});
 }
 
+TEST(RenderedStream, RejectsACameraThatEntersAWallLaterNamingTheTime) {
+  // A box on the path ahead, clear of the start: the drive runs into it after t = 0.
+  const Scenario sc = small({"duration_s=2"});
+  const ScriptedTrajectory traj(sc.trajectory);
+  const Vec3 p0 = traj.T_world_body(0).translation(), p1 = traj.T_world_body(s_to_ns(1.5)).translation();
+  const double half = 0.3 * (p1 - p0).norm();
+  ASSERT_GT(half, 0.5);
+  const std::string box = "scene.objects=[{type: box, min: [" + std::to_string(p1.x() - half) + ", " +
+                          std::to_string(p1.y() - half) + ", 0], max: [" + std::to_string(p1.x() + half) + ", " +
+                          std::to_string(p1.y() + half) + ", 5], material: brick}]";
+  test::expect_input_error([&] { RenderedStream s(small({"duration_s=2", box})); },
+                           {"trajectory", "at t = ", "inside a solid"});
+}
+
 }  // namespace
 }  // namespace mcvo::renderer

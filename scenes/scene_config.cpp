@@ -24,6 +24,20 @@ std::string where(const ConfigReader& r, const std::string& key) {
   return r.file() + ":" + std::to_string(r.line_of(key));
 }
 
+// CityOptions::check() starts its message with the field(s) at fault, e.g.
+// "height_min_m/height_max_m: need ...": blame the first of them the file sets (else the first).
+std::string field_at_fault(const ConfigReader& r, const std::string& why) {
+  const std::string head = why.substr(0, why.find_first_of(": "));
+  std::vector<std::string> fields;
+  std::stringstream ss(head);
+  for (std::string f; std::getline(ss, f, '/');)
+    if (!f.empty()) fields.push_back(f);
+  if (fields.empty()) return "generator";
+  for (const std::string& f : fields)
+    if (r.line_of(f) > 0) return f;
+  return fields.front();
+}
+
 void read_city(ConfigReader& r, CityOptions& c) {
   int64_t seed = static_cast<int64_t>(c.seed);
   r.read("seed", seed, "city generator seed (same seed, same city)", 0);
@@ -157,7 +171,7 @@ SceneOptions read_scene_options(const YAML::Node& node, const std::string& file,
   r.read("generator", o.generator, "procedural generator", {"city", "none"});
   read_city(r, o.city);
   const std::string why = o.city.check();
-  if (!why.empty()) r.fail("block_m", why);
+  if (!why.empty()) r.fail(field_at_fault(r, why), why);
 
   // List entries: documented once under key[] with their defaults, then read item by item.
   {

@@ -52,6 +52,21 @@ TEST(SceneConfig, ReadsExplicitObjectsAndRejectsUnknownKeys) {
       {"material", "nope"});
 }
 
+TEST(SceneConfig, CityRangeErrorNamesTheKeyAtFaultNotBlockM) {
+  test::expect_input_error(
+      [] { read_scene_options(YAML::Load("block_m: 80\nheight_min_m: 40\nheight_max_m: 20\n"), "s.yaml", ""); },
+      {"s.yaml:2", "scene.height_min_m", "min <= max"});
+  // Only the maximum is in the file: it is the one named.
+  test::expect_input_error([] { read_scene_options(YAML::Load("height_max_m: 2\n"), "s.yaml", ""); },
+                           {"s.yaml:1", "scene.height_max_m"});
+  try {
+    read_scene_options(YAML::Load("height_min_m: 40\nheight_max_m: 20\n"), "s.yaml", "");
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key().find("block_m"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SceneConfig, MissingMeshAndTextureFilesAreInputErrors) {
   test::expect_input_error(
       [] { read_scene_options(YAML::Load("objects:\n  - {type: mesh, file: missing.obj}\n"), "s.yaml", "/tmp"); },

@@ -5,10 +5,13 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
+#include <sstream>
+#include <vector>
 #include <stdexcept>
 
 #include "core/error.hpp"
@@ -27,6 +30,19 @@ void write_mono(const std::string& path, const ImageT<P>& image, OIIO::TypeDesc 
 }
 
 constexpr int kMaxSide = 16384;
+
+// OpenImageIO's error text may span lines and repeat itself: one line, each part once.
+std::string one_line(const std::string& text) {
+  std::vector<std::string> parts;
+  std::stringstream ss(text);
+  for (std::string line; std::getline(ss, line);) {
+    while (!line.empty() && (line.back() == ' ' || line.back() == '\r')) line.pop_back();
+    if (!line.empty() && std::find(parts.begin(), parts.end(), line) == parts.end()) parts.push_back(line);
+  }
+  std::string out;
+  for (const auto& p : parts) out += (out.empty() ? "" : "; ") + p;
+  return out.empty() ? "unknown reason" : out;
+}
 
 // libpng, called by OpenImageIO, prints its own "libpng error: ..." lines on stderr around the one
 // error we report; fd 2 points at /dev/null while an image is opened and decoded. One reader at a
@@ -65,7 +81,7 @@ ImageT<P> read_mono(const std::string& path, OIIO::TypeDesc type) {
   if (std::filesystem::is_directory(path)) throw InputError(path, 0, "", "is a directory; expected an image file");
   const QuietStderr quiet;
   auto in = OIIO::ImageInput::open(path);
-  if (!in) throw InputError(path, 0, "", "cannot read the image: " + OIIO::geterror());
+  if (!in) throw InputError(path, 0, "", "cannot read the image: " + one_line(OIIO::geterror()));
   const OIIO::ImageSpec& spec = in->spec();
   const int w = spec.width, h = spec.height, nc = spec.nchannels;
   // A corrupt header may claim any size; refuse before allocating for it.
@@ -75,7 +91,7 @@ ImageT<P> read_mono(const std::string& path, OIIO::TypeDesc type) {
                      " channels");
   std::vector<P> buf(static_cast<size_t>(w) * h * nc);
   if (!in->read_image(0, 0, 0, nc, type, buf.data()))
-    throw InputError(path, 0, "", "cannot decode the image: " + in->geterror());
+    throw InputError(path, 0, "", "cannot decode the image: " + one_line(in->geterror()));
   ImageT<P> out(w, h);
   for (size_t i = 0; i < out.data.size(); ++i) {
     if (nc >= 3) {
@@ -104,7 +120,7 @@ std::pair<int, int> read_image_size(const std::string& path) {
   if (std::filesystem::is_directory(path)) throw InputError(path, 0, "", "is a directory; expected an image file");
   const QuietStderr quiet;
   auto in = OIIO::ImageInput::open(path);
-  if (!in) throw InputError(path, 0, "", "cannot read the image: " + OIIO::geterror());
+  if (!in) throw InputError(path, 0, "", "cannot read the image: " + one_line(OIIO::geterror()));
   return {in->spec().width, in->spec().height};
 }
 

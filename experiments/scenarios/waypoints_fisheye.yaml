@@ -23,7 +23,9 @@ trajectory:
   preset: waypoints
   start_speed_mps: 0
   waypoints:
+    # A gentle S along the street y = 0 (the earlier path left the street and drove into a
+    # building at t = 10.9 s, which mcvo render now refuses).
     - {xy: [0, 0], t_s: 0}
-    - {xy: [30, 0], t_s: 5}
-    - {xy: [70, 8], t_s: 9}
-    - {xy: [100, 30], t_s: 12}
+    - {xy: [30, 1.5], t_s: 5}
+    - {xy: [70, -1.5], t_s: 9}
+    - {xy: [100, 0], t_s: 12}

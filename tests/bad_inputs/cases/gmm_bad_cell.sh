@@ -1,0 +1,4 @@
+awk 'BEGIN { srand(3); print "t_ns,num_observations,pos_err_m,rot_err_deg"; for (i = 0; i < 60; i++) printf "%d,%d,%.4f,%.4f\n", i, 50 + int(100 * rand()), rand(), rand() }' > pf.csv && sed -i '5s/,[0-9]*,/,many,/' pf.csv
+# a cell that is not a number
+run_mcvo gmm pf.csv --k 2 --json g.json
+expect_exit 2; expect_err 'pf\.csv:5.*num_observations'; expect_absent g.json
