@@ -29,4 +29,4 @@ kill_and_reap() {
 }
 
 # A render long enough to be killed midway, tiny enough to finish in seconds when rerun.
-SLOW_SETS=(--set rig.width=64 --set rig.height=48 --set duration_s=2)
+SLOW_SETS=(--set rig.width=64 --set rig.height=48 --set duration_s=5)

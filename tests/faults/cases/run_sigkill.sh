@@ -1,7 +1,7 @@
 # SIGKILL during `mcvo run`: no run folder at --out; a second run removes the dead staging folder and
 # completes; the dataset is untouched.
 source "$SRC/tests/faults/faults_lib.sh"
-render_tiny ds --set rig.width=160 --set rig.height=120 --set duration_s=3
+render_tiny ds --set rig.width=160 --set rig.height=120 --set duration_s=4
 snapshot ds
 start_mcvo run ds --out vo --overlays ov --overlay-every 1
 wait_for_glob './.ov.partial-*/000001_cam0.png' 120
