@@ -344,7 +344,16 @@ StagedDirectory::~StagedDirectory() {
 
 void StagedDirectory::commit() {
   if (committed_) return;
-  if (!command_.empty()) mark_output(staging_, command_);
+  if (!command_.empty()) {
+    // The callers checked the path before the work; re-check what is there now, so that a folder
+    // that appeared meanwhile and is not this command's output is never replaced.
+    std::error_code ec;
+    if (fs::exists(fs::symlink_status(final_, ec)) && !(fs::is_directory(final_, ec) && fs::is_empty(final_, ec)) &&
+        output_marker(final_) != command_)
+      throw InputError(final_.string(), 0, "", "appeared while `mcvo " + command_ +
+                                                   "` ran and is not its output; the result stays unpublished");
+    mark_output(staging_, command_);
+  }
   std::lock_guard<std::mutex> lock(registry().mutex);  // not while the signal thread removes
   std::error_code ec;
   if (fs::exists(fs::symlink_status(final_, ec))) {

@@ -80,6 +80,15 @@ TEST(Fs, StagedDirectoryWithCommandMarksItsOutput) {
   EXPECT_FALSE(output_marker(dir.path()).has_value());
 }
 
+TEST(Fs, StagedDirectoryWithCommandNeverReplacesAForeignFolder) {
+  test::TempDir dir;
+  const fs::path out = dir.path() / "run";
+  StagedDirectory staged(out, "run");
+  test::write_text(out / "notes.txt", "made meanwhile by someone else");
+  test::expect_input_error([&] { staged.commit(); }, {out.string(), "not its output"});
+  EXPECT_EQ(test::read_text(out / "notes.txt"), "made meanwhile by someone else");
+}
+
 TEST(Fs, OutputDirNewOrEmptyIsAccepted) {
   test::TempDir dir;
   EXPECT_NO_THROW(check_output_dir(dir.path() / "new" / "deeper", rules("run")));
