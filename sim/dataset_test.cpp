@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -448,6 +449,38 @@ TEST(Dataset, HugeImageHeaderIsRefusedBeforeDecoding) {
   expect_input_error([&] { read_image8(png.string()); }, {"50000000.png", "1000000x1000000"});
 }
 
+TEST(Dataset, CorruptPngIsOneCleanErrorWithoutLibpngNoise) {
+  test::TempDir tmp("sim-png");
+  // A 32x24 PNG whose image data fails its CRC: libpng prints "libpng error: IDAT: CRC error".
+  std::string raw;
+  for (int y = 0; y < 24; ++y) raw += std::string(1, '\0') + std::string(32, '\x80');
+  std::string idat = png_chunk("IDAT", std::string("\x78\x01", 2) + raw);  // not even valid zlib: still an error
+  idat.replace(idat.size() - 4, 4, std::string(4, '\0'));
+  const std::string ihdr = be32(32) + be32(24) + std::string("\x08\x00\x00\x00\x00", 5);
+  const fs::path png = tmp.path() / "bad.png";
+  test::write_text(png, std::string("\x89PNG\r\n\x1a\n", 8) + png_chunk("IHDR", ihdr) + idat + png_chunk("IEND", ""));
+  // Capture what reaches file descriptor 2 while the image is read.
+  const fs::path err = tmp.path() / "stderr.txt";
+  std::fflush(stderr);
+  const int saved = ::dup(2);
+  const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  ASSERT_GE(fd, 0);
+  ::dup2(fd, 2);
+  ::close(fd);
+  std::string message;
+  try {
+    read_image8(png.string());
+  } catch (const InputError& e) {
+    message = e.what();
+  }
+  std::fflush(stderr);
+  ::dup2(saved, 2);
+  ::close(saved);
+  EXPECT_NE(message.find("bad.png"), std::string::npos) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  EXPECT_EQ(test::read_text(err), "");
+}
+
 TEST(Dataset, KittiCalibrationNamesTheMissingMatrix) {
   test::TempDir tmp("sim-kitti");
   const fs::path dir = tmp.path();
@@ -466,6 +499,29 @@ TEST(Dataset, KittiCalibrationNamesTheMissingMatrix) {
   expect_input_error([&] { DatasetReader::open(dir.string()); }, {"times.txt:2", "soon"});
   test::write_text(dir / "times.txt", "0.1\n0.0\n");
   expect_input_error([&] { DatasetReader::open(dir.string()); }, {"times.txt:2", "increase"});
+}
+
+}  // namespace
+}  // namespace mcvo
+
+// Regression found by fuzzing (tests/fuzz/regressions/fuzz_kitti-times_span_overflow): times.txt
+// spanning -9e9 .. 9e9 s overflowed int64 nanoseconds while computing the frame rate.
+namespace mcvo {
+namespace {
+
+TEST(Dataset, FuzzRegressionKittiTimesSpanDoesNotOverflow) {
+  test::TempDir tmp("sim-kitti-span");
+  const fs::path dir = tmp.path();
+  test::write_text(dir / "calib.txt", "P0: 32 0 32 0 0 32 24 0 0 0 1 0\nP1: 32 0 32 -16 0 32 24 0 0 0 1 0\n");
+  for (const char* side : {"image_0", "image_1"}) {
+    fs::create_directories(dir / side);
+    for (const char* name : {"000000.png", "000001.png", "000002.png"})
+      write_png8((dir / side / name).string(), Image8(8, 8, 100));
+  }
+  test::write_text(dir / "times.txt", "-9e9\n0\n9e9\n");
+  const auto r = DatasetReader::open(dir.string());
+  EXPECT_NEAR(r->rig().rate_hz, 2.0 / 1.8e10, 1e-20);
+  EXPECT_EQ(r->timestamps().back(), 9'000'000'000'000'000'000);
 }
 
 }  // namespace
