@@ -148,6 +148,16 @@ void check_against_inputs(const fs::path& abs, const fs::path& given, const Outp
   }
 }
 
+// ".NAME.partial-<pid>-<n>": the hidden staging name beside a final folder (built by appending:
+// "." + string trips a false -Wrestrict of GCC 12).
+std::string partial_name(const fs::path& final_path) {
+  std::string name = ".";
+  name += final_path.filename().string();
+  name += ".partial-";
+  name += unique_suffix();
+  return name;
+}
+
 bool has_legacy_file(const fs::path& dir, const std::vector<std::string>& names) {
   std::error_code ec;
   for (const auto& n : names)
@@ -298,6 +308,14 @@ int remove_stale_staging(const fs::path& path) {
   return removed;
 }
 
+void register_temporary(const fs::path& path) { register_staging(path); }
+void unregister_temporary(const fs::path& path) { unregister_staging(path); }
+void rename_temporary(const fs::path& from, const fs::path& to) {
+  std::lock_guard<std::mutex> lock(registry().mutex);
+  fs::rename(from, to);
+  registry().paths.erase(from.string());
+}
+
 void install_signal_cleanup() {
   static std::once_flag once;
   std::call_once(once, [] {
@@ -328,7 +346,7 @@ StagedDirectory::StagedDirectory(fs::path final_path, std::string command)
   const fs::path parent = final_.has_parent_path() ? final_.parent_path() : fs::path(".");
   fs::create_directories(parent);
   remove_stale_staging(final_);
-  staging_ = parent / ("." + final_.filename().string() + ".partial-" + unique_suffix());
+  staging_ = parent / partial_name(final_);
   register_staging(staging_);
   fs::remove_all(staging_);
   fs::create_directories(staging_);
@@ -358,7 +376,7 @@ void StagedDirectory::commit() {
   std::error_code ec;
   if (fs::exists(fs::symlink_status(final_, ec))) {
     // Move the old folder aside first so that the final path is never half old, half new.
-    const fs::path old = final_.parent_path() / ("." + final_.filename().string() + ".partial-" + unique_suffix());
+    const fs::path old = final_.parent_path() / partial_name(final_);
     fs::rename(final_, old);
     fs::rename(staging_, final_);
     fs::remove_all(old, ec);

@@ -64,6 +64,14 @@ void check_distinct_outputs(const std::vector<std::pair<std::string, std::filesy
 // Returns how many were removed.
 int remove_stale_staging(const std::filesystem::path& path);
 
+// A temporary path (file or folder) removed by the signal thread on SIGINT/SIGTERM/SIGHUP, for
+// staging that is not a StagedDirectory (the runner's job folders).
+void register_temporary(const std::filesystem::path& path);
+void unregister_temporary(const std::filesystem::path& path);
+// Renames a registered temporary path into place and unregisters it; never while the signal
+// thread removes (a folder half removed must not be renamed into place).
+void rename_temporary(const std::filesystem::path& from, const std::filesystem::path& to);
+
 // Blocks SIGINT, SIGTERM and SIGHUP in the calling thread (call it first in main, before any
 // thread starts, so that every thread inherits the mask) and starts a thread that waits for
 // them: it removes every live staging folder and temporary file, then exits with 128 + signal

@@ -59,6 +59,7 @@ bool process_alive(long pid) {
 // Runs one job's commands in a fresh staging folder and renames it into place.
 JobRecord execute(const Job& job, int serial) {
   const fs::path staging = staging_path(job.dir, serial);
+  register_temporary(staging);  // removed if the runner gets SIGINT/SIGTERM
   fs::remove_all(staging);
   fs::create_directories(staging);
   const fs::path log = staging / "log.txt";
@@ -103,7 +104,7 @@ JobRecord execute(const Job& job, int serial) {
   // A previous (failed) result at the final path is replaced only now.
   if (fs::exists(job.dir)) fs::remove_all(job.dir);
   fs::create_directories(job.dir.parent_path());
-  fs::rename(staging, job.dir);
+  rename_temporary(staging, job.dir);
   return rec;
 }
 
