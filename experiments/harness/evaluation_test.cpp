@@ -147,6 +147,12 @@ TEST(Evaluation, BadFramesTableNamesFileAndLine) {
   test::expect_input_error([&] { Table::read_csv((dir.path() / "empty.csv").string()); }, {"empty.csv", "empty"});
 }
 
+TEST(Evaluation, TableThatIsADirectoryOrMissingIsNamed) {
+  test::TempDir dir;
+  test::expect_input_error([&] { Table::read_csv(dir.str()); }, {dir.str(), "directory"});
+  test::expect_input_error([&] { Table::read_csv((dir.path() / "none.csv").string()); }, {"none.csv", "not found"});
+}
+
 TEST(Evaluation, StraightPathWarnsThatRotationIsUndetermined) {
   Trajectory gt, est;
   for (int i = 0; i < 50; ++i) {

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "core/error.hpp"
@@ -38,6 +39,10 @@ Table::Table(std::vector<std::string> columns) : columns_(std::move(columns)) {
 }
 
 Table Table::read_csv(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path, 0, "", "a CSV file (not found)");
+  // An ifstream opens a directory and reads nothing: that is no "empty file".
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, 0, "", "a CSV file (this is a directory)");
   std::ifstream f(path);
   if (!f) throw InputError(path, 0, "", "a readable CSV file (cannot open it)");
   Table t;
