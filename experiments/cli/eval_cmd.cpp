@@ -75,12 +75,13 @@ std::vector<std::string> split_commas(const std::string& s) {
   return out;
 }
 
-// A temporary file removed when it goes out of scope.
+// A temporary file removed when it goes out of scope (or on SIGINT/SIGTERM).
 struct ScopedTempFile {
-  explicit ScopedTempFile(fs::path p) : path(std::move(p)) {}
+  explicit ScopedTempFile(fs::path p) : path(std::move(p)) { register_temporary(path); }
   ~ScopedTempFile() {
     std::error_code ec;
     fs::remove(path, ec);
+    unregister_temporary(path);
   }
   fs::path path;
 };
