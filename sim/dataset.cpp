@@ -171,9 +171,12 @@ double scalar_number(const YAML::Node& map, const std::string& key, const std::s
   return v;
 }
 
-std::string text_of(const YAML::Node& map, const std::string& key, const std::string& def) {
+// The text at map[key], def when absent; a list or map there is an error naming file, line, key.
+std::string text_of(const YAML::Node& map, const std::string& key, const std::string& def, const std::string& file) {
   const YAML::Node n = map[key];
-  return n.IsDefined() && n.IsScalar() ? n.Scalar() : def;
+  if (!n.IsDefined() || n.IsNull()) return def;
+  if (!n.IsScalar()) throw InputError(file, key_line(map, key), key, "expected a single value, not a list or map");
+  return n.Scalar();
 }
 
 // The lamps of mav0/body.yaml (absent file or key: none).
@@ -218,10 +221,10 @@ std::vector<Illuminator> read_illuminators(const std::string& file) {
 
 RigCamera read_sensor(const std::string& file, int index, double* rate_hz, bool* has_partner) {
   const YAML::Node y = load_sensor_yaml(file);
-  const std::string type = text_of(y, "sensor_type", "camera");
+  const std::string type = text_of(y, "sensor_type", "camera", file);
   if (type != "camera") throw InputError(file, key_line(y, "sensor_type"), "sensor_type", "expected camera");
   RigCamera rc;
-  rc.name = text_of(y, "name", "cam" + std::to_string(index));
+  rc.name = text_of(y, "name", "cam" + std::to_string(index), file);
   const YAML::Node tbs = y["T_BS"];
   if (!tbs.IsDefined() || !tbs.IsMap())
     throw InputError(file, key_line(y, "T_BS"), "T_BS", "expected a map with cols: 4, rows: 4, data: [16 numbers]");
@@ -238,11 +241,11 @@ RigCamera read_sensor(const std::string& file, int index, double* rate_hz, bool*
       throw InputError(file, key_line(y, "resolution"), "resolution",
                        "expected [width, height] in whole pixels within [8, 16384], got " + exact_number(v));
   const std::vector<double> k = numbers(y, "intrinsics", file, 4, 4);
-  const std::string model = text_of(y, "camera_model", "pinhole");
+  const std::string model = text_of(y, "camera_model", "pinhole", file);
   if (model != "pinhole")
     throw InputError(file, key_line(y, "camera_model"), "camera_model", "pinhole (with distortion_model none, "
                      "equidistant or radial-tangential with zero coefficients); got '" + model + "'");
-  const std::string dm = text_of(y, "distortion_model", "none");
+  const std::string dm = text_of(y, "distortion_model", "none", file);
   std::vector<double> dist;
   if (y["distortion_coefficients"].IsDefined()) dist = numbers(y, "distortion_coefficients", file, 0, 8);
   const bool all_zero = std::all_of(dist.begin(), dist.end(), [](double v) { return v == 0.0; });
@@ -543,7 +546,7 @@ void DatasetReader::open_euroc() {
     ss << f.rdbuf();
     scenario_yaml_ = ss.str();
     const YAML::Node y = parse_yaml_string(scenario_yaml_, sc.string());
-    lighting_ = text_of(y, "lighting", "");
+    lighting_ = text_of(y, "lighting", "", sc.string());
   }
 }
 

@@ -403,6 +403,10 @@ TEST(Dataset, SensorYamlScalarsThatAreNotNumbersNameTheKey) {
   bad.replace(bad.find("stereo_partner: 1"), 17, "stereo_partner: x");
   test::write_text(yaml, bad);
   expect_input_error([&] { DatasetReader::open(dir.string()); }, {"cam0/sensor.yaml", "stereo_partner"});
+  bad = text;
+  bad.replace(bad.find("camera_model: pinhole"), 21, "camera_model: [a]");
+  test::write_text(yaml, bad);  // was read as the default, pinhole
+  expect_input_error([&] { DatasetReader::open(dir.string()); }, {"cam0/sensor.yaml", "camera_model", "single value"});
 }
 
 TEST(Dataset, DirectoryInPlaceOfAFileIsNamed) {
