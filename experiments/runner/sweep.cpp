@@ -40,6 +40,18 @@ std::vector<std::string> read_strings(ConfigReader& r, const std::string& key, c
   return out;
 }
 
+void refuse_repeats(const ConfigReader& r, const std::string& key, const std::vector<std::string>& values,
+                    const std::map<std::string, int>& lines) {
+  for (size_t i = 0; i < values.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (values[i] == values[j]) {
+        const std::string k = key + "[" + std::to_string(i) + "]";
+        const auto it = lines.find(k);
+        throw InputError(r.file(), it == lines.end() ? 0 : it->second, k,
+                         "distinct values; '" + values[i] + "' is given twice");
+      }
+}
+
 // Override lists ("key.path=value") are checked for their form here, where the line is known.
 std::vector<std::string> read_assignments(ConfigReader& r, const std::string& key, const std::string& meaning,
                                           std::map<std::string, int>* lines) {
@@ -201,7 +213,12 @@ SweepSpec load_sweep(const std::string& path, const std::vector<std::string>& ov
   }
   s.lightings = read_strings(r, "lighting", "lightings (day|nir|unlit)", &s.lines);
   s.trajectories = read_strings(r, "trajectory", "trajectory presets", &s.lines);
-  for (const auto& seed : read_strings(r, "seed", "seeds", &s.lines)) {
+  // A repeated axis value would make two datasets with one id.
+  refuse_repeats(r, "lighting", s.lightings, s.lines);
+  refuse_repeats(r, "trajectory", s.trajectories, s.lines);
+  const std::vector<std::string> seed_texts = read_strings(r, "seed", "seeds", &s.lines);
+  refuse_repeats(r, "seed", seed_texts, s.lines);
+  for (const auto& seed : seed_texts) {
     try {
       size_t used = 0;
       const long long v = std::stoll(seed, &used);

@@ -183,6 +183,10 @@ TEST(SweepFile, MistakesNameFileLineAndKey) {
   test::expect_input_error([&] { load_sweep(f); }, {"cameras", "twice"});
   write_text(f, "set: [a=1]\n");
   test::expect_input_error([&] { load_sweep(f); }, {"scenario"});
+  write_text(f, "scenario: x.yaml\nlighting: [day, nir, day]\n");  // two datasets with one id
+  test::expect_input_error([&] { load_sweep(f); }, {"s.yaml:2", "lighting[2]", "twice"});
+  write_text(f, "scenario: x.yaml\nseed: [1, 1]\n");
+  test::expect_input_error([&] { load_sweep(f); }, {"s.yaml:2", "seed[1]", "twice"});
 }
 
 // A stand-in for loading a scenario: a 2-camera rig without mocap; "rig.bogus=..." is an unknown
