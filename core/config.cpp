@@ -98,6 +98,9 @@ void check_unique_keys(const YAML::Node& n, const std::string& file, const std::
   if (n.IsMap()) {
     std::map<std::string, int> first_line;
     for (auto it = n.begin(); it != n.end(); ++it) {
+      // A map or list as a key (`? [a] : 1`) has no text: every lookup by name would throw.
+      if (it->first.IsMap() || it->first.IsSequence())
+        throw InputError(file, mark_line(it->first), path, "keys that are plain names, not maps or lists");
       if (!it->first.IsScalar()) continue;
       const std::string key = it->first.Scalar();
       const std::string full = path.empty() ? key : path + "." + key;

@@ -170,6 +170,16 @@ TEST(Config, FuzzRegressionAliasCycleIsAnInputError) {
   EXPECT_NO_THROW(parse_yaml_string("a: &x [1, 2]\nb: *x\nc: [*x, *x]\n", "dag.yaml"));
 }
 
+// tests/fuzz/regressions/fuzz_sweep-map_as_key: a key that is a map or a list threw
+// YAML::TypedBadConversion from ConfigReader::finish (sweep and scenario files, sensor.yaml).
+TEST(Config, FuzzRegressionMapAsKeyIsAnInputError) {
+  test::expect_input_error([] { parse_yaml_string("? [a]\n: 1\n", "k.yaml"); }, {"k.yaml:1", "plain names"});
+  test::expect_input_error([] { parse_yaml_string("cameras: [2, {name: st, {a: 1}: [0, 1]}]\n", "k.yaml"); },
+                           {"k.yaml:1", "cameras[1]", "plain names"});
+  YAML::Node root = parse_yaml_string("lighting: day\n", "s.yaml");
+  test::expect_input_error([&] { apply_overrides(root, {"scene={[1]: 2}"}); }, {"--set", "plain names"});
+}
+
 TEST(Config, FuzzRegressionAliasExpansionIsBounded) {
   std::string text = "scene:\n  l0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
   for (int i = 1; i < 9; ++i) {

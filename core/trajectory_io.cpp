@@ -106,6 +106,8 @@ int64_t parse_seconds_ns(const std::string& tok, const std::string& path, int li
     if (ip.size() <= 10 && !(ip.empty() && fp.empty())) {
       int64_t sec = 0;
       if (!ip.empty()) sec = parse_int64(ip, path, line, "timestamp");
+      // The bound of the double path below; 10 digits of seconds could overflow int64 ns.
+      if (sec > 9'000'000'000) throw InputError(path, line, "timestamp", "seconds below 9e9, got " + tok);
       if (fp.size() > 9) fp.resize(9);  // sub-ns digits are dropped
       while (fp.size() < 9) fp.push_back('0');
       const int64_t frac = parse_int64(fp, path, line, "timestamp");

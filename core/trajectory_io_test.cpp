@@ -196,3 +196,21 @@ TEST(TrajectoryIo, WrongColumnCountNamesTheLine) {
 
 }  // namespace
 }  // namespace mcvo
+
+// Regression found by fuzzing (tests/fuzz/regressions/fuzz_trajectory-seconds_overflow): a TUM
+// stamp with 10 digits of whole seconds (9311868163.8697) overflowed int64 nanoseconds.
+namespace mcvo {
+namespace {
+
+TEST(TrajectoryIo, FuzzRegressionTenDigitSecondsAreAnInputError) {
+  test::TempDir tmp("traj-overflow");
+  const auto file = tmp.path() / "est.tum";
+  test::write_text(file, "9311868163.8697 0 0 0 0 0 0 1\n");
+  test::expect_input_error([&] { read_trajectory(file.string(), TrajectoryFormat::kTum); },
+                           {"est.tum:1", "timestamp", "9e9"});
+  test::write_text(file, "8999999999.5 0 0 0 0 0 0 1\n");  // the largest accepted seconds still read exactly
+  EXPECT_EQ(read_trajectory(file.string(), TrajectoryFormat::kTum)[0].t_ns, 8'999'999'999'500'000'000);
+}
+
+}  // namespace
+}  // namespace mcvo
