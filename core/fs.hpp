@@ -81,6 +81,10 @@ void install_signal_cleanup();
 // If the signal thread is cleaning up, blocks until it ends the process (so that main() does not
 // exit with another code meanwhile, e.g. after a write into a removed folder failed); else returns.
 void wait_for_signal_cleanup();
+// Runs `/bin/sh -c command` (instead of std::system, whose child would inherit the blocked
+// signals): the child gets an empty signal mask and SIGTERM when this process dies. Returns the
+// exit code, 128 + signal if the child was killed, 127 if no shell could start.
+int run_shell(const std::string& command);
 // Restores an empty signal mask; async-signal-safe, for a child between fork and exec.
 void unblock_cleanup_signals();
 

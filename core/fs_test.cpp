@@ -222,6 +222,11 @@ TEST(Fs, StaleStagingOfDeadProcessesIsRemoved) {
   EXPECT_FALSE(fs::exists(stale_dir));
 }
 
+TEST(Fs, RunShellGivesTheExitCodeAndUnblockedSignals) {
+  EXPECT_EQ(run_shell("exit 3"), 3);
+  EXPECT_EQ(run_shell("kill -TERM $$; sleep 5"), 128 + SIGTERM);  // not blocked in the child
+}
+
 TEST(Fs, SigtermRemovesLiveStagingAndExits143) {
   test::TempDir dir;
   const fs::path out = dir.path() / "ds";

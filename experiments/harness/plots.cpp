@@ -3,6 +3,8 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "core/fs.hpp"
+
 #ifndef MCVO_SOURCE_DIR
 #define MCVO_SOURCE_DIR ""
 #endif
@@ -41,14 +43,14 @@ bool run_plot_script(const std::string& script, const std::vector<std::string>& 
     return false;
   };
   if (!fs::exists(kPython)) return fail(std::string(kPython) + " not found");
-  if (std::system((std::string(kPython) + " -c 'import matplotlib' >/dev/null 2>&1").c_str()) != 0) {
+  if (run_shell(std::string(kPython) + " -c 'import matplotlib' >/dev/null 2>&1") != 0) {
     return fail(std::string("matplotlib is not importable by ") + kPython);
   }
   const std::string dir = plot_script_dir();
   if (dir.empty() || !fs::exists(fs::path(dir) / script)) return fail("script " + script + " not found");
   std::string cmd = std::string(kPython) + " " + quote((fs::path(dir) / script).string());
   for (const auto& a : args) cmd += " " + quote(a);
-  const int rc = std::system(cmd.c_str());
+  const int rc = run_shell(cmd);  // not std::system: see core/fs.hpp
   if (rc != 0) return fail(script + " exited with status " + std::to_string(rc) + " (command: " + cmd + ")");
   if (note) note->clear();
   return true;
