@@ -101,7 +101,9 @@ void register_experiment_commands(CLI::App& app, CLI::App& bench) {
   // --- demo ---
   auto da = std::make_shared<runner::DemoOptions>();
   da->jobs = default_jobs();
-  auto da_out = std::make_shared<std::string>("results/demo");
+  // Outside the tracked tree (build/ is ignored): refreshing the committed copy is an explicit
+  // `--out results/demo`.
+  auto da_out = std::make_shared<std::string>("build/demo");
   auto da_work = std::make_shared<std::string>();
   auto da_mcvo = std::make_shared<std::string>();
   auto da_force = std::make_shared<bool>(false);
@@ -110,7 +112,7 @@ void register_experiment_commands(CLI::App& app, CLI::App& bench) {
       "Render the default scenario (4-camera rig, urban loop) by day, NIR and unlit; run the VO on the full rig "
       "and on the front stereo pair; score; write a Markdown + HTML report with plots and sample frames. "
       "Defaults 320x240, 6 s per lighting: about 6-8 min on 2 cores; --quick (3 s) about 3 min.");
-  demo->add_option("--out", *da_out, "Report folder")->capture_default_str();
+  demo->add_option("--out", *da_out, "Report folder (the committed copy: --out results/demo)")->capture_default_str();
   demo->add_option("--work", *da_work, "Folder for datasets and runs (default: <mcvo dir>/work/demo)");
   demo->add_flag("--quick", da->quick, "Shorter sequences (3 s), a smoke test");
   demo->add_option("--jobs,-j", da->jobs, "Jobs running at once")->capture_default_str()->check(CLI::Range(1, 256));
