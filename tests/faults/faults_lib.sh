@@ -30,3 +30,19 @@ kill_and_reap() {
 
 # A render long enough to be killed midway, tiny enough to finish in seconds when rerun.
 SLOW_SETS=(--set rig.width=64 --set rig.height=48 --set duration_s=5)
+
+# write_tiny_sweep FILE: a one-dataset, one-run sweep (160x120, 1 s, front pair) for the sweep faults.
+write_tiny_sweep() {
+  cat > "$1" <<YAML
+name: tiny
+scenario: $SRC/experiments/scenarios/default.yaml
+set: [rig.width=160, rig.height=120, duration_s=1]
+lighting: [day]
+trajectory: [loop]
+seed: [1]
+cameras: [2]
+evals:
+  - {name: gt, align: se3, assoc: nearest}
+plot: {x: num_cameras, group: lighting, metrics: [success_rate]}
+YAML
+}

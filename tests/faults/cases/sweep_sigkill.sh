@@ -2,18 +2,7 @@
 # staging folder is not taken for a result; the rerun removes it, reuses the dataset (not rendered
 # again) and completes the sweep.
 source "$SRC/tests/faults/faults_lib.sh"
-cat > tiny.yaml <<YAML
-name: tiny
-scenario: $SRC/experiments/scenarios/default.yaml
-set: [rig.width=160, rig.height=120, duration_s=1]
-lighting: [day]
-trajectory: [loop]
-seed: [1]
-cameras: [2]
-evals:
-  - {name: gt, align: se3, assoc: nearest}
-plot: {x: num_cameras, group: lighting, metrics: [success_rate]}
-YAML
+write_tiny_sweep tiny.yaml
 start_mcvo sweep tiny.yaml --out results --work work --jobs 1
 wait_for_glob './work/runs/*.tmp-*' 120
 kill_and_reap KILL
