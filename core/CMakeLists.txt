@@ -1,4 +1,4 @@
-set(MCVO_CORE_SOURCES se3.cpp camera.cpp rig.cpp error.cpp config.cpp fs.cpp)
+set(MCVO_CORE_SOURCES se3.cpp camera.cpp rig.cpp error.cpp config.cpp fs.cpp cpu.cpp)
 set(MCVO_CORE_TESTS se3_test.cpp camera_test.cpp rig_test.cpp config_test.cpp fs_test.cpp)
 # trajectory_io is written by the harness work; included once it exists.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/trajectory_io.cpp)

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <fstream>
 
 #include "core/error.hpp"
 #include "renderer/settings.hpp"
@@ -54,16 +53,6 @@ std::string compiled_baseline_isa() {
 #else
   return "sse2";
 #endif
-}
-
-std::string cpu_model_name() {
-  std::ifstream f("/proc/cpuinfo");
-  for (std::string line; std::getline(f, line);)
-    if (line.rfind("model name", 0) == 0) {
-      const size_t colon = line.find(':');
-      if (colon != std::string::npos && colon + 2 <= line.size()) return line.substr(colon + 2);
-    }
-  return "unknown";
 }
 
 std::string IsaChoice::summary() const {

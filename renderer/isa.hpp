@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/cpu.hpp"  // cpu_model_name(), named beside the ISAs
+
 namespace mcvo::renderer {
 
 struct RenderOptions;
@@ -23,8 +25,6 @@ std::string cpu_best_isa();
 // The ISA the compiler was allowed to assume for code without its own dispatch (the VO, Eigen):
 // sse2 unless built with MCVO_NATIVE=ON (-march=native).
 std::string compiled_baseline_isa();
-// /proc/cpuinfo's "model name" ("unknown" where there is none): speeds are named with it.
-std::string cpu_model_name();
 
 struct IsaChoice {
   std::string embree;     // requested Embree ISA, resolved: never "auto"

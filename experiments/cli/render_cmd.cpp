@@ -123,7 +123,7 @@ void run_render(const RenderArgs& a) {
                                       {"shading_isa", isa.shading},
                                       {"shading_isa_source", isa.shading_source},
                                       {"cpu_best_isa", renderer::cpu_best_isa()},
-                                      {"cpu", renderer::cpu_model_name()}};
+                                      {"cpu", cpu_model_name()}};
   write_file_atomic(writer.staging_path() / "render.json", render_info.dump(2) + "\n");
   const Trajectory mocap = simulate_mocap(stream.trajectory(), sc.mocap, sc.duration_ns(), sc.seed);
   mark_output(writer.staging_path(), "render");
@@ -277,7 +277,7 @@ void run_bench(const BenchArgs& a) {
                 sc.file.c_str(), sc.rig.size(), sc.rig.cameras[0].camera.width(), sc.rig.cameras[0].camera.height(),
                 a.threads > 0 ? a.threads : static_cast<int>(hw), hw);
   rep << buf;
-  rep << "CPU " << renderer::cpu_model_name() << "; " << stream.renderer().isa().summary() << "\n\n";
+  rep << "CPU " << cpu_model_name() << "; " << stream.renderer().isa().summary() << "\n\n";
   rep << "| figure | value |\n|---|---|\n";
   auto row = [&](const char* name, const char* fmt, double v) {
     char val[100];

@@ -230,7 +230,7 @@ void run_vo(const RunArgs& a) {
   j["peak_rss_mib"] = vo::peak_rss_mib();
   j["simd"] = {{"vo_compiled_isa", renderer::compiled_baseline_isa()},
                {"cpu_best_isa", renderer::cpu_best_isa()},
-               {"cpu", renderer::cpu_model_name()}};
+               {"cpu", cpu_model_name()}};
   // A rendered dataset says which SIMD paths made its images (docs/dataset.md, render.json).
   if (std::ifstream rf(fs::path(a.dataset) / "render.json"); rf) {
     const nlohmann::json render_info = nlohmann::json::parse(rf, nullptr, /*allow_exceptions=*/false);

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "core/cpu.hpp"
 #include "core/fs.hpp"
 #include "experiments/runner/process.hpp"
 
@@ -252,17 +253,8 @@ std::string source_commit() {
 }
 
 std::string machine_description() {
-  std::string cpu = "unknown CPU";
-  {
-    std::ifstream f("/proc/cpuinfo");
-    std::string line;
-    while (std::getline(f, line)) {
-      if (line.rfind("model name", 0) == 0) {
-        cpu = line.substr(line.find(':') + 2);
-        break;
-      }
-    }
-  }
+  std::string cpu = cpu_model_name();
+  if (cpu == "unknown") cpu = "unknown CPU";
   double mem_gb = 0;
   {
     std::ifstream f("/proc/meminfo");
