@@ -198,6 +198,16 @@ ConfigReader::ConfigReader(YAML::Node node, std::string file, std::string prefix
     throw InputError(file_, mark_line(node_), prefix_, "expected a map of keys");
 }
 
+ConfigReader ConfigReader::checking(std::string prefix) {
+  ConfigReader r(YAML::Node(), "", std::move(prefix));
+  r.checking_ = true;
+  return r;
+}
+
+void ConfigReader::fail_check(const std::string& key, const std::string& value, const std::string& expected) const {
+  throw InputError("", 0, path(key), path(key) + " = " + value + ": expected " + expected);
+}
+
 int ConfigReader::line_of(const std::string& key) const {
   if (!node_.IsDefined() || !node_.IsMap()) return 0;
   for (auto it = node_.begin(); it != node_.end(); ++it) {
@@ -233,6 +243,11 @@ void ConfigReader::record(const std::string& key, const std::string& type, const
 void ConfigReader::read(const std::string& key, double& value, const std::string& meaning, double lo,
                         double hi) {
   record(key, "float", format_number(value), range_text(lo, hi), meaning);
+  if (checking_) {
+    if (!std::isfinite(value)) fail_check(key, format_number(value), "a finite number");
+    if (value < lo || value > hi) fail_check(key, format_number(value), range_text(lo, hi));
+    return;
+  }
   YAML::Node n = value_node(key);
   if (!n.IsDefined() || n.IsNull()) return;
   double v = 0;
@@ -256,6 +271,12 @@ void ConfigReader::read(const std::string& key, int64_t& value, const std::strin
   record(key, "int", std::to_string(value),
          range_text(lo_free ? -kInf : static_cast<double>(lo), hi_free ? kInf : static_cast<double>(hi)),
          meaning);
+  if (checking_) {
+    if (value < lo || value > hi)
+      fail_check(key, std::to_string(value),
+                 range_text(lo_free ? -kInf : static_cast<double>(lo), hi_free ? kInf : static_cast<double>(hi)));
+    return;
+  }
   YAML::Node n = value_node(key);
   if (!n.IsDefined() || n.IsNull()) return;
   long long v = 0;
@@ -269,6 +290,7 @@ void ConfigReader::read(const std::string& key, int64_t& value, const std::strin
 
 void ConfigReader::read(const std::string& key, bool& value, const std::string& meaning) {
   record(key, "bool", value ? "true" : "false", "true|false", meaning);
+  if (checking_) return;
   YAML::Node n = value_node(key);
   if (!n.IsDefined() || n.IsNull()) return;
   bool v = false;
@@ -279,6 +301,11 @@ void ConfigReader::read(const std::string& key, bool& value, const std::string& 
 void ConfigReader::read(const std::string& key, std::string& value, const std::string& meaning,
                         const std::vector<std::string>& choices) {
   record(key, "string", value, choices.empty() ? "" : "one of " + join(choices, "|"), meaning);
+  if (checking_) {
+    if (!choices.empty() && std::find(choices.begin(), choices.end(), value) == choices.end())
+      fail_check(key, value, "one of " + join(choices, "|"));
+    return;
+  }
   YAML::Node n = value_node(key);
   if (!n.IsDefined() || n.IsNull()) return;
   if (!n.IsScalar()) fail(key, "expected a string");
@@ -296,6 +323,16 @@ void ConfigReader::read(const std::string& key, std::vector<double>& value, cons
   std::string range = range_text(lo, hi);
   if (min_size == max_size) range = std::to_string(min_size) + " values" + (range.empty() ? "" : " in " + range);
   record(key, "list of float", def, range, meaning);
+  if (checking_) {
+    for (double v : value)
+      if (!std::isfinite(v) || v < lo || v > hi) fail_check(key, def, "entries in " + range_text(lo, hi));
+    if (value.size() < min_size || value.size() > max_size)
+      fail_check(key, def,
+                 min_size == max_size ? std::to_string(min_size) + " numbers"
+                                      : "between " + std::to_string(min_size) + " and " + std::to_string(max_size) +
+                                            " numbers");
+    return;
+  }
   YAML::Node n = value_node(key);
   if (!n.IsDefined() || n.IsNull()) return;
   if (!n.IsSequence()) fail(key, "expected a list of numbers like [1, 2, 3]");
@@ -318,6 +355,11 @@ void ConfigReader::read(const std::string& key, std::vector<double>& value, cons
 
 ConfigReader ConfigReader::child(const std::string& key, const std::string& meaning) {
   (void)meaning;
+  if (checking_) {
+    ConfigReader c = checking(path(key));
+    c.docs_ = docs_;
+    return c;
+  }
   YAML::Node n = value_node(key);
   if (n.IsDefined() && !n.IsNull() && !n.IsMap()) fail(key, "expected a map of keys");
   return ConfigReader(n.IsDefined() ? n : YAML::Node(), file_, path(key), docs_);

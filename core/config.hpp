@@ -8,6 +8,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "core/error.hpp"
+
 namespace mcvo {
 
 struct KeyDoc {
@@ -34,6 +36,13 @@ class ConfigReader {
   // node inside the file ("" for the root). docs, if given, records every key read.
   ConfigReader(YAML::Node node, std::string file, std::string prefix = "",
                std::vector<KeyDoc>* docs = nullptr);
+
+  // A reader that reads nothing and instead checks the value each read() is given against the
+  // range, choices or list size declared in that call: the option structs' check() runs their
+  // own reader through one of these, so each range is declared once (in the read() call) and
+  // serves the file, the check and the docs. A violation throws InputError whose key() is the
+  // dotted path and whose expected() reads "path = value: expected <range>".
+  static ConfigReader checking(std::string prefix = "");
 
   void read(const std::string& key, double& value, const std::string& meaning,
             double lo = -kInf, double hi = kInf);
@@ -68,13 +77,30 @@ class ConfigReader {
   void record(const std::string& key, const std::string& type, const std::string& def,
               const std::string& range, const std::string& meaning);
   YAML::Node value_node(const std::string& key);
+  [[noreturn]] void fail_check(const std::string& key, const std::string& value, const std::string& expected) const;
 
   YAML::Node node_;
   std::string file_;
   std::string prefix_;
   std::vector<KeyDoc>* docs_;
   std::vector<std::string> used_;
+  bool checking_ = false;  // see checking()
 };
+
+// check() of an option struct from its reader: runs read(checking reader, copy of options) and
+// returns "" or the first violation ("path = value: expected ..."), so the ranges live only in
+// the reader.
+template <typename Options, typename Read>
+std::string check_by_reader(const Options& options, const std::string& prefix, Read&& read) {
+  Options copy = options;
+  ConfigReader reader = ConfigReader::checking(prefix);
+  try {
+    read(reader, copy);
+  } catch (const InputError& e) {
+    return e.expected();
+  }
+  return "";
+}
 
 // The recorded values as a nested YAML map ("a.b" -> a: {b: value}). Reading an empty node into
 // a filled struct records that struct's values as the defaults, so one list of read() calls

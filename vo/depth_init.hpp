@@ -1,7 +1,6 @@
 #pragma once
 // Depth of newly sampled keyframe points from the stereo partner of the same multi-frame
-// (static stereo). Uses the mapper's plane_sweep when it is built (vo/mapping), otherwise a
-// simple ZNCC search along the epipolar line over the DSO pattern. `groundtruth` reads
+// (static stereo) by the mapper's plane_sweep (vo/mapping). `groundtruth` reads
 // CameraImage::depth_m (tests only).
 #include <vector>
 
@@ -23,11 +22,6 @@ std::vector<double> stereo_depths(const CameraPyramid& host, const Camera& host_
 std::vector<double> partner_stereo_depths(const FramePyramids& frame, const Rig& rig, int cam,
                                           const std::vector<Vec2>& pixels, const DepthOptions& options);
 
-// The simple epipolar search (always available; used when vo/mapping is absent).
-std::vector<double> epipolar_search(const cv::Mat& host, const Camera& host_camera, const cv::Mat& partner,
-                                    const Camera& partner_camera, const SE3& T_partner_host,
-                                    const std::vector<Vec2>& pixels, const DepthOptions& options);
-
 // Ground-truth inverse distance from a z-depth image, 0 where invalid or where the depth jumps
 // within the pattern's 5x5 support (more than 5 % per pixel step).
 std::vector<double> groundtruth_depths(const ImageF& depth_m, const Camera& camera,
@@ -36,8 +30,5 @@ std::vector<double> groundtruth_depths(const ImageF& depth_m, const Camera& came
 // image: the cross product of the back-projected central differences 2 pixels either side;
 // zero where any of them has no valid depth.
 std::vector<Vec3> groundtruth_normals(const ImageF& depth_m, const Camera& camera, const std::vector<Vec2>& pixels);
-
-// True when the mapper's plane_sweep is linked in.
-bool have_plane_sweep();
 
 }  // namespace mcvo::vo

@@ -91,7 +91,7 @@ struct DepthOptions {
   double rho_min = 0.005;         // inverse distance range of the stereo search (1/m)
   double rho_max = 2.0;
   double min_zncc = 0.85;         // best match score
-  double min_margin = 0.05;       // best minus the best score away from it
+  double uniqueness_ratio = 0.5;  // plane sweep: accept if (1 - best) <= ratio * (1 - second best)
   int min_points = 100;           // fewer initialised points: cannot initialise
   std::string check() const;
 };
@@ -122,6 +122,8 @@ void read_vo_options(ConfigReader& reader, VoOptions* options);
 // vo.yaml (may be empty: defaults) plus --set assignments; checks the result.
 VoOptions load_vo_options(const std::string& path, const std::vector<std::string>& overrides,
                           std::vector<KeyDoc>* docs = nullptr);
+// Every key of vo.yaml with its type, default, range and meaning (docs/vo.md, `mcvo run --print-keys`).
+std::vector<KeyDoc> vo_key_docs();
 // The options as a YAML map (for run.json).
 YAML::Node vo_options_to_yaml(const VoOptions& options);
 

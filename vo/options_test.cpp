@@ -1,5 +1,9 @@
 #include "vo/options.hpp"
 
+#include <cstdlib>
+#include <functional>
+#include <utility>
+
 #include <gtest/gtest.h>
 
 #include "core/config.hpp"
@@ -22,6 +26,59 @@ TEST(Options, CheckNamesFieldAndBound) {
   o.pyramid.levels = 6;
   o.tracker.iterations = {1, 2, 3};
   EXPECT_NE(o.check().find("tracker.iterations"), std::string::npos);
+}
+
+// check() applies the ranges the reader declares (one declaration): a value the reader refuses
+// in a file is refused by check() with the same bound, for a sample of every section.
+TEST(Options, CheckUsesTheReadersRanges) {
+  const std::vector<std::pair<std::string, std::function<void(VoOptions&)>>> cases = {
+      {"pyramid.levels", [](VoOptions& o) { o.pyramid.levels = 9; }},
+      {"selection.coarse_factor", [](VoOptions& o) { o.selection.coarse_factor = 0; }},
+      {"selection.max_intensity", [](VoOptions& o) { o.selection.max_intensity = 0.5; }},
+      {"photometric.white_level", [](VoOptions& o) { o.photometric.white_level = 0; }},
+      {"tracker.start_speeds_mps", [](VoOptions& o) { o.tracker.start_speeds_mps = {200}; }},
+      {"tracker.iterations", [](VoOptions& o) { o.tracker.iterations = {1, 2, 3, 4, 5, 6, 7, 8, 9}; }},
+      {"keyframes.min_inlier_ratio", [](VoOptions& o) { o.keyframes.min_inlier_ratio = 1.5; }},
+      {"depth.uniqueness_ratio", [](VoOptions& o) { o.depth.uniqueness_ratio = -0.1; }},
+      {"depth.source", [](VoOptions& o) { o.depth.source = "lidar"; }},
+      {"mapper.max_points_per_camera", [](VoOptions& o) { o.mapper.max_points_per_camera = 5; }},
+  };
+  for (const auto& [key, breaks] : cases) {
+    VoOptions o;
+    breaks(o);
+    const std::string why = o.check();
+    EXPECT_EQ(why.rfind(key + " = ", 0), 0u) << key << ": " << why;
+    // The file reader refuses the same value under the same key.
+    const YAML::Node n = vo_options_to_yaml(o);
+    const std::string section = key.substr(0, key.find('.')), leaf = key.substr(key.find('.') + 1);
+    YAML::Node root(YAML::NodeType::Map);
+    root[section][leaf] = n[section][leaf];
+    ConfigReader reader(root, "vo.yaml");
+    VoOptions fresh;
+    test::expect_input_error([&] { read_vo_options(reader, &fresh); }, {key});
+  }
+  VoOptions o;
+  o.tracker.iterations = {8, 10.5, 12, 15, 15};  // not a whole number: the one constraint beyond ranges
+  EXPECT_NE(o.check().find("tracker.iterations"), std::string::npos);
+}
+
+// docs/vo.md carries the generated key table between marker comments: every key in the docs
+// exists in the code with that default and range, and the reverse.
+TEST(Options, DocumentationTableMatchesTheCode) {
+  const auto path = test::source_dir() / "docs/vo.md";
+  const std::string doc = test::read_text(path);
+  const std::string begin = "<!-- BEGIN GENERATED: vo keys -->\n", end = "<!-- END GENERATED: vo keys -->";
+  const size_t a = doc.find(begin), b = doc.find(end);
+  ASSERT_NE(a, std::string::npos) << "docs/vo.md lacks the begin marker";
+  ASSERT_NE(b, std::string::npos) << "docs/vo.md lacks the end marker";
+  const std::string table = doc.substr(a + begin.size(), b - a - begin.size());
+  const std::string code = markdown_key_table(vo_key_docs());
+  if (std::getenv("MCVO_UPDATE_DOCS") && table != code) {  // golden update on request only
+    test::write_text(path, doc.substr(0, a + begin.size()) + code + doc.substr(b));
+    return;
+  }
+  EXPECT_EQ(table, code) << "regenerate with `mcvo run --print-keys` (paste between the markers) or run this "
+                            "test with MCVO_UPDATE_DOCS=1";
 }
 
 TEST(Options, YamlOverridesAndSet) {

@@ -6,7 +6,11 @@ selection:
 depth:
   source: mapper            # mapper (stereo partner) | groundtruth (CameraImage::depth_m; tests only)
 photometric:
-  active_illumination: false  # true for `nir` datasets: the rig's lamps light what it sees
+  # The rig's own light in the images. Rigs that list their lamps (every `nir` dataset that
+  # mcvo renders) turn it on by themselves through rig_lamps; set this true only for a rig
+  # that carries a lamp without listing it (the lamp is then put at each camera centre).
+  active_illumination: false
+  rig_lamps: true           # lamps listed in the rig's calibration are on (turns active_illumination on)
 mapper:
   enabled: true
   threaded: false           # inline: bit-identical repeats
