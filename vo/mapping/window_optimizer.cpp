@@ -2,6 +2,9 @@
 
 #include <ceres/ceres.h>
 
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -9,6 +12,7 @@
 #include <stdexcept>
 
 #include "vo/mapping/se3_manifold.hpp"
+#include "vo/mapping/window_internal.hpp"
 
 namespace mcvo::vo {
 
@@ -27,6 +31,8 @@ std::string WindowOptions::check() const {
   if (!(min_rho >= 0)) return "window.min_rho must be >= 0";
   if (!(gauge_sigma > 0)) return "window.gauge_sigma must be > 0";
   if (!(eigen_floor > 0 && eigen_floor < 1e-3)) return "window.eigen_floor must be in (0, 1e-3)";
+  if (solver != "native" && solver != "ceres") return "window.solver must be native or ceres";
+  if (!(function_tolerance > 0 && function_tolerance < 1)) return "window.function_tolerance must be in (0, 1)";
   return {};
 }
 
@@ -115,165 +121,26 @@ bool PhotometricTerm::evaluate(const Vec3& X, double rho, const double* ab_h, co
   return true;
 }
 
-namespace {
 
-using Mat83 = Eigen::Matrix<double, kPatternSize, 3, Eigen::RowMajor>;
-using Mat82 = Eigen::Matrix<double, kPatternSize, 2, Eigen::RowMajor>;
-using Mat86 = Eigen::Matrix<double, kPatternSize, 6, Eigen::RowMajor>;
-using Mat87 = Eigen::Matrix<double, kPatternSize, 7, Eigen::RowMajor>;
-using Vec8 = Eigen::Matrix<double, kPatternSize, 1>;
+namespace detail {
 
-template <typename M, typename E>
-void store(double* dst, const E& value) {
-  Eigen::Map<M> out(dst);
-  out = value;
-}
-
-// Residual of a temporal block with tangent Jacobians (left perturbations of both poses).
-struct TemporalLinearization {
-  Vec8 r;
-  Mat86 J_host, J_target;
-  Mat82 J_ab_host, J_ab_target;
-  Vec8 J_rho;
-};
-
-bool linearize_temporal(const PhotometricTerm& term, const SE3& T_world_host, const SE3& T_world_target,
-                        const SE3& T_body_cam_host, const SE3& T_cam_body_target, const double* ab_h,
-                        const double* ab_t, double rho, bool want_jacobians, TemporalLinearization* out) {
-  const SE3 T_world_ch = T_world_host * T_body_cam_host;
-  const SE3 T_ct_world = T_cam_body_target * T_world_target.inverse();
-  const Mat3 R_cw = T_ct_world.rotation();
-  const Vec3 Xw = T_world_ch.rotation() * term.bearing + T_world_ch.translation() * rho;  // rho * p_w
-  const Vec3 X = R_cw * Xw + T_ct_world.translation() * rho;
-  if (!want_jacobians) return term.evaluate(X, rho, ab_h, ab_t, out->r.data(), nullptr, nullptr, nullptr, nullptr);
-  Mat83 d_r_d_X;
-  Vec8 d_r_d_rho;
-  if (!term.evaluate(X, rho, ab_h, ab_t, out->r.data(), d_r_d_X.data(), d_r_d_rho.data(), out->J_ab_host.data(),
-                     out->J_ab_target.data()))
-    return false;
-  Eigen::Matrix<double, 3, 6> d_Xw_d_delta;
-  d_Xw_d_delta << rho * Mat3::Identity(), -hat(Xw);
-  const Eigen::Matrix<double, 3, 6> d_X_d_host = R_cw * d_Xw_d_delta;
-  out->J_host = d_r_d_X * d_X_d_host;
-  out->J_target = -out->J_host;
-  // d X / d rho = translation of T_ct_ch = R_cw t_wch + t_ctw.
-  out->J_rho = d_r_d_X * (R_cw * T_world_ch.translation() + T_ct_world.translation()) + d_r_d_rho;
-  return true;
-}
-
-// Weak prior on one keyframe-camera's affine parameters: a ~ N(0, sa^2), b ~ N(0, sb^2).
-class AffinePriorCost final : public ceres::SizedCostFunction<2, 2> {
- public:
-  AffinePriorCost(double sa, double sb) : ia_(1.0 / sa), ib_(1.0 / sb) {}
-  bool Evaluate(double const* const* p, double* r, double** J) const override {
-    r[0] = ia_ * p[0][0];
-    r[1] = ib_ * p[0][1];
-    if (J && J[0]) {
-      J[0][0] = ia_; J[0][1] = 0;
-      J[0][2] = 0; J[0][3] = ib_;
+WindowState::WindowState(const std::vector<WindowKeyframe>& kfs, const std::vector<WindowPoint>& pts, int C)
+    : K_(static_cast<int>(kfs.size())), C_(C), blocks_(static_cast<size_t>(K_) * (7 + 2 * C), 0.0) {
+  for (int k = 0; k < K_; ++k) {
+    if (!index.emplace(kfs[k].id, k).second)
+      throw std::invalid_argument("window: duplicate keyframe id " + std::to_string(kfs[k].id));
+    if (static_cast<int>(kfs[k].images.size()) != C)
+      throw std::invalid_argument("window: keyframe " + std::to_string(kfs[k].id) +
+                                  " needs one image per rig camera");
+    pose_to_params(kfs[k].T_world_body, pose(k));
+    for (int c = 0; c < C && c < static_cast<int>(kfs[k].affine.size()); ++c) {
+      affine(k, c)[0] = kfs[k].affine[c].a;
+      affine(k, c)[1] = kfs[k].affine[c].b;
     }
-    return true;
   }
-
- private:
-  double ia_, ib_;
-};
-
-// A block whose point leaves the target image contributes nothing (zero residual and Jacobian)
-// instead of failing: one failing block would make Ceres reject the whole step.
-void zero_block(const ceres::CostFunction& cost, double* residuals, double** jacobians) {
-  const int nr = cost.num_residuals();
-  std::fill(residuals, residuals + nr, 0.0);
-  if (!jacobians) return;
-  const auto& sizes = cost.parameter_block_sizes();
-  for (size_t b = 0; b < sizes.size(); ++b)
-    if (jacobians[b]) std::fill(jacobians[b], jacobians[b] + nr * sizes[b], 0.0);
+  rho.reserve(pts.size());
+  for (const WindowPoint& p : pts) rho.push_back(p.rho);
 }
-
-}  // namespace
-
-bool TemporalCost::Evaluate(double const* const* p, double* residuals, double** jacobians) const {
-  TemporalLinearization lin;
-  const bool want = jacobians != nullptr;
-  if (!linearize_temporal(term_, pose_from_params(p[0]), pose_from_params(p[1]), T_body_cam_host_,
-                          T_cam_body_target_, p[2], p[3], p[4][0], want, &lin)) {
-    zero_block(*this, residuals, jacobians);
-    return true;
-  }
-  store<Vec8>(residuals, lin.r);
-  if (!want) return true;
-  if (jacobians[0]) store<Mat87>(jacobians[0], lin.J_host * se3_minus_jacobian(p[0]));
-  if (jacobians[1]) store<Mat87>(jacobians[1], lin.J_target * se3_minus_jacobian(p[1]));
-  if (jacobians[2]) store<Mat82>(jacobians[2], lin.J_ab_host);
-  if (jacobians[3]) store<Mat82>(jacobians[3], lin.J_ab_target);
-  if (jacobians[4]) store<Vec8>(jacobians[4], lin.J_rho);
-  return true;
-}
-
-bool StereoCost::Evaluate(double const* const* p, double* residuals, double** jacobians) const {
-  const double rho = p[2][0];
-  const Vec3 X = T_target_host_.rotation() * term_.bearing + T_target_host_.translation() * rho;
-  Mat83 d_r_d_X;
-  Mat82 ab_h, ab_t;
-  Vec8 d_r_d_rho;
-  const bool want = jacobians != nullptr;
-  if (!term_.evaluate(X, rho, p[0], p[1], residuals, want ? d_r_d_X.data() : nullptr,
-                      want ? d_r_d_rho.data() : nullptr, want ? ab_h.data() : nullptr, want ? ab_t.data() : nullptr)) {
-    zero_block(*this, residuals, jacobians);
-    return true;
-  }
-  if (!want) return true;
-  if (jacobians[0]) store<Mat82>(jacobians[0], ab_h);
-  if (jacobians[1]) store<Mat82>(jacobians[1], ab_t);
-  if (jacobians[2]) store<Vec8>(jacobians[2], d_r_d_X * T_target_host_.translation() + d_r_d_rho);
-  return true;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Window optimizer
-
-namespace {
-
-// Parameter storage of one window, in the layout Ceres wants.
-// The parameter blocks of one window. Ceres keeps elimination groups as sets ordered by address,
-// so the order of the reduced camera system (and with it the rounding of its factorisation)
-// follows the blocks' addresses: all pose and affine blocks live in one allocation, in keyframe
-// order, so that this order is the same in every run whatever the heap looked like (separate
-// allocations made repeated runs differ in the last bits, and the difference grew through the
-// keyframe decisions).
-class WindowState {
- public:
-  std::map<int64_t, int> index;  // keyframe id -> index
-  std::vector<double> rho;
-
-  WindowState(const std::vector<WindowKeyframe>& kfs, const std::vector<WindowPoint>& pts, int C)
-      : K_(static_cast<int>(kfs.size())), C_(C), blocks_(static_cast<size_t>(K_) * (7 + 2 * C), 0.0) {
-    for (int k = 0; k < K_; ++k) {
-      if (!index.emplace(kfs[k].id, k).second)
-        throw std::invalid_argument("window: duplicate keyframe id " + std::to_string(kfs[k].id));
-      if (static_cast<int>(kfs[k].images.size()) != C)
-        throw std::invalid_argument("window: keyframe " + std::to_string(kfs[k].id) +
-                                    " needs one image per rig camera");
-      pose_to_params(kfs[k].T_world_body, pose(k));
-      for (int c = 0; c < C && c < static_cast<int>(kfs[k].affine.size()); ++c) {
-        affine(k, c)[0] = kfs[k].affine[c].a;
-        affine(k, c)[1] = kfs[k].affine[c].b;
-      }
-    }
-    rho.reserve(pts.size());
-    for (const WindowPoint& p : pts) rho.push_back(p.rho);
-  }
-  int num_keyframes() const { return K_; }
-  double* pose(int k) { return blocks_.data() + 7 * static_cast<size_t>(k); }
-  double* affine(int k, int c) { return blocks_.data() + affine_offset(k, c); }
-  const double* pose(int k) const { return blocks_.data() + 7 * static_cast<size_t>(k); }
-  const double* affine(int k, int c) const { return blocks_.data() + affine_offset(k, c); }
-
- private:
-  size_t affine_offset(int k, int c) const { return 7 * static_cast<size_t>(K_) + 2 * (static_cast<size_t>(k) * C_ + c); }
-  int K_, C_;
-  std::vector<double> blocks_;  // [pose 0..K-1 (7 each) | affine (k, c) (2 each)]
-};
 
 double exposure_ratio(const WindowKeyframe& host, int hc, const WindowKeyframe& target, int tc,
                       bool use) {
@@ -287,20 +154,12 @@ const cv::Mat* vignetting_of(const WindowKeyframe& kf, int cam) {
   return cam < static_cast<int>(kf.vignetting.size()) && !kf.vignetting[cam].empty() ? &kf.vignetting[cam] : nullptr;
 }
 
-// One residual of one point: which keyframe-camera it targets, and its cost function.
-struct PointResidual {
-  int target_kf = 0, target_cam = 0;
-  bool stereo = false;
-  std::unique_ptr<ceres::CostFunction> cost;
-};
-
-// Builds the residuals of a point at the current estimate (only targets it projects into).
-std::vector<PointResidual> build_point_residuals(const Rig& rig, const WindowOptions& o,
-                                                 const std::vector<std::vector<CameraLamp>>& lamps,
-                                                 const std::vector<WindowKeyframe>& kfs,
-                                                 const WindowState& st, int h, int i,
-                                                 const Vec2& uv, double rho) {
-  std::vector<PointResidual> out;
+// Builds the targets of a point at the current estimate (only targets it projects into).
+std::vector<PointTarget> build_point_targets(const Rig& rig, const WindowOptions& o,
+                                             const std::vector<std::vector<CameraLamp>>& lamps,
+                                             const std::vector<WindowKeyframe>& kfs, const WindowState& st, int h,
+                                             int i, const Vec2& uv, double rho) {
+  std::vector<PointTarget> out;
   PhotometricTerm base;
   base.margin = kPatternRadius + 1.0;  // evaluation only needs the pattern sampleable
   base.active_illumination = o.active_illumination;
@@ -323,13 +182,6 @@ std::vector<PointResidual> build_point_residuals(const Rig& rig, const WindowOpt
       term.target_camera = &rig.cameras[j].camera;
       term.target_lamps = &lamps[j];
       term.exposure_ratio = exposure_ratio(kfs[h], i, kfs[t], j, o.use_exposure);
-      std::unique_ptr<ceres::CostFunction> cost;
-      if (stereo) {
-        const SE3 T_target_host = rig.cameras[j].T_body_cam.inverse() * rig.cameras[i].T_body_cam;
-        cost = std::make_unique<StereoCost>(term, T_target_host);
-      } else {
-        cost = std::make_unique<TemporalCost>(term, rig.cameras[i].T_body_cam, rig.cameras[j].T_body_cam);
-      }
       // Keep only targets the point projects into now.
       const SE3 T_wt = pose_from_params(st.pose(t));
       const SE3 T_ct_ch = rig.cameras[j].T_body_cam.inverse() * T_wt.inverse() * T_wh *
@@ -340,12 +192,12 @@ std::vector<PointResidual> build_point_residuals(const Rig& rig, const WindowOpt
       double r[kPatternSize];
       if (!term.evaluate(X, rho, st.affine(h, i), st.affine(t, j), r, nullptr, nullptr, nullptr, nullptr))
         continue;
-      PointResidual pr;
-      pr.target_kf = static_cast<int>(t);
-      pr.target_cam = j;
-      pr.stereo = stereo;
-      pr.cost = std::move(cost);
-      out.push_back(std::move(pr));
+      PointTarget pt;
+      pt.target_kf = static_cast<int>(t);
+      pt.target_cam = j;
+      pt.stereo = stereo;
+      pt.term = term;
+      out.push_back(std::move(pt));
     }
   }
   return out;
@@ -398,7 +250,145 @@ std::vector<int> select_points(const WindowOptions& o, const WindowState& st,
   return out;
 }
 
+
+bool linearize_temporal(const PhotometricTerm& term, const SE3& T_world_host, const SE3& T_world_target,
+                        const SE3& T_body_cam_host, const SE3& T_cam_body_target, const double* ab_h,
+                        const double* ab_t, double rho, bool want_jacobians, TemporalLinearization* out) {
+  const SE3 T_world_ch = T_world_host * T_body_cam_host;
+  const SE3 T_ct_world = T_cam_body_target * T_world_target.inverse();
+  const Mat3 R_cw = T_ct_world.rotation();
+  const Vec3 Xw = T_world_ch.rotation() * term.bearing + T_world_ch.translation() * rho;  // rho * p_w
+  const Vec3 X = R_cw * Xw + T_ct_world.translation() * rho;
+  if (!want_jacobians) return term.evaluate(X, rho, ab_h, ab_t, out->r.data(), nullptr, nullptr, nullptr, nullptr);
+  Mat83 d_r_d_X;
+  Vec8 d_r_d_rho;
+  if (!term.evaluate(X, rho, ab_h, ab_t, out->r.data(), d_r_d_X.data(), d_r_d_rho.data(), out->J_ab_host.data(),
+                     out->J_ab_target.data()))
+    return false;
+  Eigen::Matrix<double, 3, 6> d_Xw_d_delta;
+  d_Xw_d_delta << rho * Mat3::Identity(), -hat(Xw);
+  const Eigen::Matrix<double, 3, 6> d_X_d_host = R_cw * d_Xw_d_delta;
+  out->J_host = d_r_d_X * d_X_d_host;
+  out->J_target = -out->J_host;
+  // d X / d rho = translation of T_ct_ch = R_cw t_wch + t_ctw.
+  out->J_rho = d_r_d_X * (R_cw * T_world_ch.translation() + T_ct_world.translation()) + d_r_d_rho;
+  return true;
+}
+
+}  // namespace detail
+
+using namespace detail;
+
+namespace {
+
+template <typename M, typename E>
+void store(double* dst, const E& value) {
+  Eigen::Map<M> out(dst);
+  out = value;
+}
+
+// Weak prior on one keyframe-camera's affine parameters: a ~ N(0, sa^2), b ~ N(0, sb^2).
+class AffinePriorCost final : public ceres::SizedCostFunction<2, 2> {
+ public:
+  AffinePriorCost(double sa, double sb) : ia_(1.0 / sa), ib_(1.0 / sb) {}
+  bool Evaluate(double const* const* p, double* r, double** J) const override {
+    r[0] = ia_ * p[0][0];
+    r[1] = ib_ * p[0][1];
+    if (J && J[0]) {
+      J[0][0] = ia_; J[0][1] = 0;
+      J[0][2] = 0; J[0][3] = ib_;
+    }
+    return true;
+  }
+
+ private:
+  double ia_, ib_;
+};
+
+// A block whose point leaves the target image contributes nothing (zero residual and Jacobian)
+// instead of failing: one failing block would make Ceres reject the whole step.
+void zero_block(const ceres::CostFunction& cost, double* residuals, double** jacobians) {
+  const int nr = cost.num_residuals();
+  std::fill(residuals, residuals + nr, 0.0);
+  if (!jacobians) return;
+  const auto& sizes = cost.parameter_block_sizes();
+  for (size_t b = 0; b < sizes.size(); ++b)
+    if (jacobians[b]) std::fill(jacobians[b], jacobians[b] + nr * sizes[b], 0.0);
+}
+
+// One residual of one point: which keyframe-camera it targets, and its cost function.
+struct PointResidual {
+  int target_kf = 0, target_cam = 0;
+  bool stereo = false;
+  std::unique_ptr<ceres::CostFunction> cost;
+};
+
+// The Ceres cost functions of a point's targets.
+std::vector<PointResidual> build_point_residuals(const Rig& rig, const WindowOptions& o,
+                                                 const std::vector<std::vector<CameraLamp>>& lamps,
+                                                 const std::vector<WindowKeyframe>& kfs,
+                                                 const WindowState& st, int h, int i,
+                                                 const Vec2& uv, double rho) {
+  std::vector<PointResidual> out;
+  for (PointTarget& t : build_point_targets(rig, o, lamps, kfs, st, h, i, uv, rho)) {
+    PointResidual pr;
+    pr.target_kf = t.target_kf;
+    pr.target_cam = t.target_cam;
+    pr.stereo = t.stereo;
+    const int j = t.target_cam;
+    if (t.stereo)
+      pr.cost = std::make_unique<StereoCost>(std::move(t.term),
+                                             rig.cameras[j].T_body_cam.inverse() * rig.cameras[i].T_body_cam);
+    else
+      pr.cost = std::make_unique<TemporalCost>(std::move(t.term), rig.cameras[i].T_body_cam, rig.cameras[j].T_body_cam);
+    out.push_back(std::move(pr));
+  }
+  return out;
+}
+
+
 }  // namespace
+
+bool TemporalCost::Evaluate(double const* const* p, double* residuals, double** jacobians) const {
+  TemporalLinearization lin;
+  const bool want = jacobians != nullptr;
+  if (!linearize_temporal(term_, pose_from_params(p[0]), pose_from_params(p[1]), T_body_cam_host_,
+                          T_cam_body_target_, p[2], p[3], p[4][0], want, &lin)) {
+    zero_block(*this, residuals, jacobians);
+    return true;
+  }
+  store<Vec8>(residuals, lin.r);
+  if (!want) return true;
+  if (jacobians[0]) store<Mat87>(jacobians[0], lin.J_host * se3_minus_jacobian(p[0]));
+  if (jacobians[1]) store<Mat87>(jacobians[1], lin.J_target * se3_minus_jacobian(p[1]));
+  if (jacobians[2]) store<Mat82>(jacobians[2], lin.J_ab_host);
+  if (jacobians[3]) store<Mat82>(jacobians[3], lin.J_ab_target);
+  if (jacobians[4]) store<Vec8>(jacobians[4], lin.J_rho);
+  return true;
+}
+
+bool StereoCost::Evaluate(double const* const* p, double* residuals, double** jacobians) const {
+  const double rho = p[2][0];
+  const Vec3 X = T_target_host_.rotation() * term_.bearing + T_target_host_.translation() * rho;
+  Mat83 d_r_d_X;
+  Mat82 ab_h, ab_t;
+  Vec8 d_r_d_rho;
+  const bool want = jacobians != nullptr;
+  if (!term_.evaluate(X, rho, p[0], p[1], residuals, want ? d_r_d_X.data() : nullptr,
+                      want ? d_r_d_rho.data() : nullptr, want ? ab_h.data() : nullptr, want ? ab_t.data() : nullptr)) {
+    zero_block(*this, residuals, jacobians);
+    return true;
+  }
+  if (!want) return true;
+  if (jacobians[0]) store<Mat82>(jacobians[0], ab_h);
+  if (jacobians[1]) store<Mat82>(jacobians[1], ab_t);
+  if (jacobians[2]) store<Vec8>(jacobians[2], d_r_d_X * T_target_host_.translation() + d_r_d_rho);
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Window optimizer
+
 
 WindowOptimizer::WindowOptimizer(const Rig& rig, WindowOptions options)
     : rig_(rig), options_(std::move(options)) {
@@ -411,7 +401,173 @@ WindowOptimizer::WindowOptimizer(const Rig& rig, WindowOptions options)
 
 WindowOptimizer::~WindowOptimizer() = default;
 
+void WindowOptimizer::set_solver(const std::string& solver) {
+  WindowOptions o = options_;
+  o.solver = solver;
+  if (const std::string e = o.check(); !e.empty()) throw std::invalid_argument(e);
+  options_ = o;
+}
+
+namespace {
+
+// The Ceres problem of one window: the residual blocks of the budgeted points, the affine priors,
+// the marginalisation prior, and the gauge (first keyframe constant until a prior exists).
+struct CeresWindow {
+  struct Block { int point; ceres::ResidualBlockId id; const ceres::CostFunction* cost; };
+  static ceres::Problem::Options problem_options() {
+    ceres::Problem::Options popt;
+    popt.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    popt.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    popt.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    return popt;
+  }
+  CeresWindow(const WindowOptions& o)
+      : problem(problem_options()), huber(o.huber * std::sqrt(double(kPatternSize))),
+        affine_prior(o.affine_a_sigma, o.affine_b_sigma) {}
+
+  ceres::Problem problem;
+  SE3Manifold manifold;
+  ceres::HuberLoss huber;
+  AffinePriorCost affine_prior;
+  std::unique_ptr<PriorCost> prior_cost;
+  std::vector<std::unique_ptr<ceres::CostFunction>> owned;
+  std::vector<Block> blocks;
+  std::vector<char> active;  // per point
+
+  // Sets the counts of sum and the active flags in `active`.
+  void build(const Rig& rig, const WindowOptions& o, const std::vector<std::vector<CameraLamp>>& lamps,
+             const std::vector<WindowKeyframe>& kfs, const std::vector<WindowPoint>& pts,
+             const MarginalizationPrior& prior, WindowState& st, WindowSummary* sum) {
+    const int C = rig.size();
+    for (int k = 0; k < st.num_keyframes(); ++k) problem.AddParameterBlock(st.pose(k), 7, &manifold);
+    std::vector<std::vector<char>> affine_used(kfs.size(), std::vector<char>(C, 0));
+    active.assign(pts.size(), 0);
+    for (int p : select_points(o, st, pts, C)) {
+      const WindowPoint& wp = pts[p];
+      const int h = st.index.at(wp.host_keyframe_id), i = wp.host_camera;
+      auto res = build_point_residuals(rig, o, lamps, kfs, st, h, i, wp.uv, st.rho[p]);
+      if (res.empty()) continue;
+      for (PointResidual& r : res) {
+        ceres::ResidualBlockId id;
+        if (r.stereo) {
+          id = problem.AddResidualBlock(r.cost.get(), &huber, st.affine(h, i),
+                                        st.affine(r.target_kf, r.target_cam), &st.rho[p]);
+          ++sum->stereo_blocks;
+        } else {
+          id = problem.AddResidualBlock(r.cost.get(), &huber, st.pose(h), st.pose(r.target_kf), st.affine(h, i),
+                                        st.affine(r.target_kf, r.target_cam), &st.rho[p]);
+          ++sum->temporal_blocks;
+        }
+        affine_used[h][i] = affine_used[r.target_kf][r.target_cam] = 1;
+        blocks.push_back({p, id, r.cost.get()});
+        owned.push_back(std::move(r.cost));
+      }
+      active[p] = 1;
+      ++sum->active_points;
+    }
+    // Affine priors (also fix the common-gain gauge), and the marginalisation prior.
+    for (size_t k = 0; k < kfs.size(); ++k)
+      for (int c = 0; c < C; ++c) {
+        if (!affine_used[k][c]) continue;
+        problem.AddResidualBlock(&affine_prior, nullptr, st.affine(k, c));
+        if (!o.optimize_affine) problem.SetParameterBlockConstant(st.affine(k, c));
+      }
+    if (!prior.empty()) {
+      std::vector<double*> params;
+      for (const PriorBlock& b : prior.blocks) {
+        const auto it = st.index.find(b.keyframe_id);
+        if (it == st.index.end())
+          throw std::logic_error("window: the prior refers to keyframe " + std::to_string(b.keyframe_id) +
+                                 " which left the window without marginalize()");
+        double* x = b.kind == PriorBlock::Kind::kPose ? st.pose(it->second) : st.affine(it->second, b.camera);
+        if (b.kind == PriorBlock::Kind::kAffine && !problem.HasParameterBlock(x)) problem.AddParameterBlock(x, 2);
+        params.push_back(x);
+      }
+      prior_cost = std::make_unique<PriorCost>(prior);
+      problem.AddResidualBlock(prior_cost.get(), nullptr, params);
+    } else {
+      problem.SetParameterBlockConstant(st.pose(0));
+    }
+  }
+};
+
+}  // namespace
+
 WindowSummary WindowOptimizer::optimize(std::vector<WindowKeyframe>& kfs, std::vector<WindowPoint>& pts) {
+  return options_.solver == "ceres" ? optimize_ceres(kfs, pts) : optimize_native(kfs, pts);
+}
+
+WindowLinearization WindowOptimizer::linearize(const std::vector<WindowKeyframe>& kfs,
+                                               const std::vector<WindowPoint>& pts,
+                                               const std::vector<WindowKeyframe>& at_kfs,
+                                               const std::vector<WindowPoint>& at_pts) const {
+  if (at_kfs.size() != kfs.size() || at_pts.size() != pts.size())
+    throw std::invalid_argument("linearize: the evaluation state must have the same keyframes and points");
+  return options_.solver == "ceres" ? linearize_ceres(kfs, pts, at_kfs, at_pts)
+                                    : linearize_native(kfs, pts, at_kfs, at_pts);
+}
+
+WindowLinearization WindowOptimizer::linearize_ceres(const std::vector<WindowKeyframe>& kfs,
+                                                     const std::vector<WindowPoint>& pts,
+                                                     const std::vector<WindowKeyframe>& at_kfs,
+                                                     const std::vector<WindowPoint>& at_pts) const {
+  WindowLinearization out;
+  if (kfs.empty()) return out;
+  const int C = rig_.size();
+  WindowState st(kfs, pts, C);
+  CeresWindow cw(options_);
+  WindowSummary sum;
+  cw.build(rig_, options_, lamps_, kfs, pts, prior_, st, &sum);
+  out.residual_blocks = sum.temporal_blocks + sum.stereo_blocks;
+  {
+    // The problem holds pointers into st: move its values to the evaluation state.
+    const WindowState at(at_kfs, at_pts, C);
+    for (int k = 0; k < st.num_keyframes(); ++k) {
+      std::copy(at.pose(k), at.pose(k) + 7, st.pose(k));
+      for (int c = 0; c < C; ++c) std::copy(at.affine(k, c), at.affine(k, c) + 2, st.affine(k, c));
+    }
+    st.rho = at.rho;
+  }
+  // The free blocks in the order of WindowLinearization.
+  ceres::Problem::EvaluateOptions eo;
+  for (int k = 0; k < st.num_keyframes(); ++k)
+    if (!cw.problem.IsParameterBlockConstant(st.pose(k))) {
+      eo.parameter_blocks.push_back(st.pose(k));
+      out.pose_blocks.push_back(k);
+    }
+  for (int k = 0; k < st.num_keyframes(); ++k)
+    for (int c = 0; c < C; ++c) {
+      double* x = st.affine(k, c);
+      if (cw.problem.HasParameterBlock(x) && !cw.problem.IsParameterBlockConstant(x)) {
+        eo.parameter_blocks.push_back(x);
+        out.affine_blocks.push_back({k, c});
+      }
+    }
+  out.num_camera_coordinates = 6 * static_cast<int>(out.pose_blocks.size()) +
+                               2 * static_cast<int>(out.affine_blocks.size());
+  for (size_t p = 0; p < pts.size(); ++p)
+    if (cw.active[p]) {
+      eo.parameter_blocks.push_back(&st.rho[p]);
+      out.points.push_back(static_cast<int>(p));
+    }
+  std::vector<double> gradient;
+  ceres::CRSMatrix jac;
+  cw.problem.Evaluate(eo, &out.cost, nullptr, &gradient, &jac);
+  out.gradient = Eigen::Map<const Eigen::VectorXd>(gradient.data(), static_cast<int>(gradient.size()));
+  // Gauss-Newton step on Ceres' own (robustified) Jacobian, by a sparse LDL^T of J^T J.
+  std::vector<Eigen::Triplet<double>> trip;
+  for (int r = 0; r < jac.num_rows; ++r)
+    for (int q = jac.rows[r]; q < jac.rows[r + 1]; ++q) trip.emplace_back(r, jac.cols[q], jac.values[q]);
+  Eigen::SparseMatrix<double> J(jac.num_rows, jac.num_cols);
+  J.setFromTriplets(trip.begin(), trip.end());
+  const Eigen::SparseMatrix<double> H = Eigen::SparseMatrix<double>(J.transpose()) * J;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(H);
+  out.gauss_newton_step = ldlt.info() == Eigen::Success ? Eigen::VectorXd(-ldlt.solve(out.gradient))
+                                                        : Eigen::VectorXd();
+  return out;
+}
+
+WindowSummary WindowOptimizer::optimize_ceres(std::vector<WindowKeyframe>& kfs, std::vector<WindowPoint>& pts) {
   const auto t0 = std::chrono::steady_clock::now();
   WindowSummary sum;
   const int C = rig_.size();
@@ -425,72 +581,11 @@ WindowSummary WindowOptimizer::optimize(std::vector<WindowKeyframe>& kfs, std::v
     p.num_residuals = 0;
     p.rms = 0;
   }
-
-  ceres::Problem::Options popt;
-  popt.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  popt.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  popt.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(popt);
-  SE3Manifold manifold;
-  ceres::HuberLoss huber(options_.huber * std::sqrt(double(kPatternSize)));
-  for (int k = 0; k < st.num_keyframes(); ++k) problem.AddParameterBlock(st.pose(k), 7, &manifold);
-
-  std::vector<std::unique_ptr<ceres::CostFunction>> owned;
-  struct Block { int point; ceres::ResidualBlockId id; const ceres::CostFunction* cost; };
-  std::vector<Block> blocks;
-  std::vector<std::vector<char>> affine_used(kfs.size(), std::vector<char>(C, 0));
-  for (int p : select_points(options_, st, pts, C)) {
-    const WindowPoint& wp = pts[p];
-    const int h = st.index.at(wp.host_keyframe_id), i = wp.host_camera;
-    auto res = build_point_residuals(rig_, options_, lamps_, kfs, st, h, i, wp.uv, st.rho[p]);
-    if (res.empty()) continue;
-    for (PointResidual& r : res) {
-      ceres::ResidualBlockId id;
-      if (r.stereo) {
-        id = problem.AddResidualBlock(r.cost.get(), &huber, st.affine(h, i),
-                                      st.affine(r.target_kf, r.target_cam), &st.rho[p]);
-        ++sum.stereo_blocks;
-      } else {
-        id = problem.AddResidualBlock(r.cost.get(), &huber, st.pose(h),
-                                      st.pose(r.target_kf), st.affine(h, i),
-                                      st.affine(r.target_kf, r.target_cam), &st.rho[p]);
-        ++sum.temporal_blocks;
-      }
-      affine_used[h][i] = affine_used[r.target_kf][r.target_cam] = 1;
-      blocks.push_back({p, id, r.cost.get()});
-      owned.push_back(std::move(r.cost));
-    }
-    pts[p].active = true;
-    ++sum.active_points;
-  }
-
-  // Affine priors (also fix the common-gain gauge), and the marginalisation prior.
-  AffinePriorCost affine_prior(options_.affine_a_sigma, options_.affine_b_sigma);
-  for (size_t k = 0; k < kfs.size(); ++k)
-    for (int c = 0; c < C; ++c) {
-      if (!affine_used[k][c]) continue;
-      problem.AddResidualBlock(&affine_prior, nullptr, st.affine(k, c));
-      if (!options_.optimize_affine) problem.SetParameterBlockConstant(st.affine(k, c));
-    }
-  std::unique_ptr<PriorCost> prior_cost;
-  if (!prior_.empty()) {
-    std::vector<double*> params;
-    for (const PriorBlock& b : prior_.blocks) {
-      const auto it = st.index.find(b.keyframe_id);
-      if (it == st.index.end())
-        throw std::logic_error("window: the prior refers to keyframe " + std::to_string(b.keyframe_id) +
-                               " which left the window without marginalize()");
-      double* x = b.kind == PriorBlock::Kind::kPose ? st.pose(it->second)
-                                                   : st.affine(it->second, b.camera);
-      if (b.kind == PriorBlock::Kind::kAffine && !problem.HasParameterBlock(x)) problem.AddParameterBlock(x, 2);
-      params.push_back(x);
-    }
-    prior_cost = std::make_unique<PriorCost>(prior_);
-    problem.AddResidualBlock(prior_cost.get(), nullptr, params);
-  } else {
-    problem.SetParameterBlockConstant(st.pose(0));
-  }
-
+  CeresWindow cw(options_);
+  cw.build(rig_, options_, lamps_, kfs, pts, prior_, st, &sum);
+  for (size_t p = 0; p < pts.size(); ++p) pts[p].active = cw.active[p] != 0;
+  ceres::Problem& problem = cw.problem;
+  const auto& blocks = cw.blocks;
   if (blocks.empty()) {
     sum.message = "no residuals";
     sum.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -509,6 +604,7 @@ WindowSummary WindowOptimizer::optimize(std::vector<WindowKeyframe>& kfs, std::v
   }
   so.linear_solver_ordering = ordering;
   so.max_num_iterations = options_.max_iterations;
+  so.function_tolerance = options_.function_tolerance;
   so.num_threads = options_.num_threads;
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
@@ -532,7 +628,7 @@ WindowSummary WindowOptimizer::optimize(std::vector<WindowKeyframe>& kfs, std::v
   // Per-point pattern RMS (weights divided out) over the blocks that still evaluate; no outlier
   // decisions on an unusable solution.
   std::vector<double> sum2(pts.size(), 0.0);
-  for (const Block& b : blocks) {
+  for (const CeresWindow::Block& b : blocks) {
     if (!sum.ok) break;
     double r[kPatternSize];
     double cost = 0;
@@ -564,26 +660,19 @@ WindowSummary WindowOptimizer::optimize(std::vector<WindowKeyframe>& kfs, std::v
 // ---------------------------------------------------------------------------------------------
 // Marginalisation
 
-MarginalizationSummary WindowOptimizer::marginalize(int64_t keyframe_id, std::vector<WindowKeyframe>& kfs,
-                                                    std::vector<WindowPoint>& pts) {
-  MarginalizationSummary sum;
+// The reference path of marginalisation: the leaving keyframe's points through the cost
+// functions (stereo) and the temporal linearisation, rho eliminated point by point.
+void WindowOptimizer::marginalize_points_ceres(int L, const std::vector<WindowKeyframe>& kfs,
+                                               const std::vector<WindowPoint>& pts, const WindowState& st,
+                                               Eigen::MatrixXd* H_out, Eigen::VectorXd* b_out) const {
+  // Points hosted by the leaving keyframe: accumulate each point's system and eliminate its rho.
   const int C = rig_.size();
-  WindowState st(kfs, pts, C);
-  const auto it = st.index.find(keyframe_id);
-  if (it == st.index.end())
-    throw std::invalid_argument("marginalize: keyframe " + std::to_string(keyframe_id) + " not in the window");
-  const int L = it->second;
-  const int K = static_cast<int>(kfs.size());
-
-  // Dense state over all keyframe poses (6) and keyframe-camera affines (2).
+  const int N = static_cast<int>(b_out->size());
   auto pose_off = [&](int k) { return k * (6 + 2 * C); };
   auto ab_off = [&](int k, int c) { return k * (6 + 2 * C) + 6 + 2 * c; };
-  const int N = K * (6 + 2 * C);
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(N, N);
-  Eigen::VectorXd b = Eigen::VectorXd::Zero(N);
+  Eigen::MatrixXd& H = *H_out;
+  Eigen::VectorXd& b = *b_out;
   std::vector<char> touched(N, 0);
-
-  // Points hosted by the leaving keyframe: accumulate each point's system and eliminate its rho.
   const double delta = options_.huber * std::sqrt(double(kPatternSize));
   const SE3 T_wh = pose_from_params(st.pose(L));
   std::vector<int> offs;
@@ -651,6 +740,32 @@ MarginalizationSummary WindowOptimizer::marginalize(int64_t keyframe_id, std::ve
     }
     for (int a : nz) touched[a] = 0;
   }
+}
+
+MarginalizationSummary WindowOptimizer::marginalize(int64_t keyframe_id, std::vector<WindowKeyframe>& kfs,
+                                                    std::vector<WindowPoint>& pts) {
+  MarginalizationSummary sum;
+  const int C = rig_.size();
+  WindowState st(kfs, pts, C);
+  const auto it = st.index.find(keyframe_id);
+  if (it == st.index.end())
+    throw std::invalid_argument("marginalize: keyframe " + std::to_string(keyframe_id) + " not in the window");
+  const int L = it->second;
+  const int K = static_cast<int>(kfs.size());
+
+  // Dense state over all keyframe poses (6) and keyframe-camera affines (2).
+  auto pose_off = [&](int k) { return k * (6 + 2 * C); };
+  auto ab_off = [&](int k, int c) { return k * (6 + 2 * C) + 6 + 2 * c; };
+  const int N = K * (6 + 2 * C);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(N, N);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(N);
+
+  // Points hosted by the leaving keyframe: accumulate each point's system and eliminate its rho.
+  if (options_.solver == "ceres")
+    marginalize_points_ceres(L, kfs, pts, st, &H, &b);
+  else
+    marginalize_points_native(L, kfs, pts, st, &H, &b);
+  const SE3 T_wh = pose_from_params(st.pose(L));
 
   // Points hosted elsewhere lose their residuals into the leaving keyframe.
   for (int p : select_points(options_, st, pts, C)) {

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/Core>
 #include <ceres/sized_cost_function.h>
 #include <opencv2/core.hpp>
 
@@ -17,6 +18,10 @@
 #include "vo/photometric.hpp"
 
 namespace mcvo::vo {
+
+namespace detail {
+class WindowState;
+}
 
 // I_model = e^a * (I - b) convention of DSO: r = (I_t - b_t) - (t_t e^{a_t})/(t_h e^{a_h}) (I_h - b_h).
 struct AffineBrightness {
@@ -46,9 +51,11 @@ struct WindowPoint {
 };
 
 struct WindowOptions {
-  int max_iterations = 6;            // Ceres LM iterations per optimize()
-  int num_threads = 1;               // measured: 2 threads slower than 1
-  std::string linear_solver = "dense_schur";  // dense_schur | sparse_schur
+  std::string solver = "native";     // native (vo/mapping/native_solver.cpp) | ceres (the reference)
+  int max_iterations = 6;            // LM iterations per optimize() (rejected steps count)
+  int num_threads = 1;               // ceres: measured slower with 2; native: any count, same result
+  std::string linear_solver = "dense_schur";  // ceres only: dense_schur | sparse_schur
+  double function_tolerance = 1e-6;  // stop when a step changes the cost by less than this share
   double huber = 9.0;                // per-pixel Huber threshold; Ceres applies huber*sqrt(8) per block
   double gradient_c = 50.0;          // pattern weight w = c^2 / (c^2 + |grad I_host|^2)
   double outlier_threshold = 20.0;   // point pattern RMS above this after optimisation: outlier
@@ -85,6 +92,20 @@ struct MarginalizationSummary {
   int dropped_residuals = 0;         // points hosted elsewhere lose their view of the keyframe
   int prior_size = 0;                // tangent dimension of the new prior
   int prior_rank = 0;
+};
+
+// The linearised window at the given state, for tests that compare the two solvers. Free tangent
+// coordinates in the order: free keyframe poses (6 each, keyframe order, left perturbation), free
+// affine pairs (2 each, keyframe then camera), the rho of every active point (point order).
+struct WindowLinearization {
+  double cost = 0.0;                  // 1/2 sum of robustified squared residuals, priors included
+  Eigen::VectorXd gradient;           // d cost / d tangent
+  Eigen::VectorXd gauss_newton_step;  // -(J^T W J)^-1 gradient (undamped)
+  int num_camera_coordinates = 0;     // poses and affines; the rest are rho
+  int residual_blocks = 0;            // photometric blocks (temporal and stereo)
+  std::vector<int> points;            // index of the point behind each rho coordinate
+  std::vector<std::pair<int, int>> affine_blocks;  // (keyframe, camera) of each free affine pair
+  std::vector<int> pose_blocks;       // keyframe of each free pose
 };
 
 // The photometric residual of one point in one target (keyframe, camera). Shared by the
@@ -164,12 +185,47 @@ class WindowOptimizer {
   MarginalizationSummary marginalize(int64_t keyframe_id, std::vector<WindowKeyframe>& keyframes,
                                      std::vector<WindowPoint>& points);
 
+  // Cost, gradient and Gauss-Newton step at the current state with the solver of options().solver
+  // (same residual blocks as optimize() would build). For the agreement tests.
+  WindowLinearization linearize(const std::vector<WindowKeyframe>& keyframes,
+                                const std::vector<WindowPoint>& points) const {
+    return linearize(keyframes, points, keyframes, points);
+  }
+  // The blocks built at (keyframes, points), evaluated at the states of (at_keyframes, at_points)
+  // (same keyframes and points, other values).
+  WindowLinearization linearize(const std::vector<WindowKeyframe>& keyframes, const std::vector<WindowPoint>& points,
+                                const std::vector<WindowKeyframe>& at_keyframes,
+                                const std::vector<WindowPoint>& at_points) const;
+
   bool has_prior() const { return !prior_.empty(); }
   const MarginalizationPrior& prior() const { return prior_; }
   void reset() { prior_ = MarginalizationPrior{}; }
   const WindowOptions& options() const { return options_; }
+  // Switches between the native and the Ceres solver (the prior stays); throws
+  // std::invalid_argument for another name.
+  void set_solver(const std::string& solver);
 
  private:
+  WindowSummary optimize_ceres(std::vector<WindowKeyframe>& keyframes, std::vector<WindowPoint>& points);
+  WindowSummary optimize_native(std::vector<WindowKeyframe>& keyframes, std::vector<WindowPoint>& points);
+  WindowLinearization linearize_ceres(const std::vector<WindowKeyframe>& keyframes,
+                                      const std::vector<WindowPoint>& points,
+                                      const std::vector<WindowKeyframe>& at_keyframes,
+                                      const std::vector<WindowPoint>& at_points) const;
+  WindowLinearization linearize_native(const std::vector<WindowKeyframe>& keyframes,
+                                       const std::vector<WindowPoint>& points,
+                                       const std::vector<WindowKeyframe>& at_keyframes,
+                                       const std::vector<WindowPoint>& at_points) const;
+  // The leaving keyframe's points, each with its rho eliminated, into (H, b) over the dense
+  // state [keyframe k: pose (6), affine of camera c (2)]: by the cost functions (ceres) or by the
+  // native accumulation.
+  void marginalize_points_ceres(int L, const std::vector<WindowKeyframe>& keyframes,
+                                const std::vector<WindowPoint>& points, const detail::WindowState& state, Eigen::MatrixXd* H,
+                                Eigen::VectorXd* b) const;
+  void marginalize_points_native(int L, const std::vector<WindowKeyframe>& keyframes,
+                                 const std::vector<WindowPoint>& points, const detail::WindowState& state, Eigen::MatrixXd* H,
+                                 Eigen::VectorXd* b) const;
+
   Rig rig_;
   WindowOptions options_;
   MarginalizationPrior prior_;

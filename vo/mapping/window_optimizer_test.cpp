@@ -9,107 +9,12 @@
 
 #include "vo/mapping/se3_manifold.hpp"
 #include "vo/mapping/test_scene.hpp"
+#include "vo/mapping/window_test_support.hpp"
 
 namespace mcvo::vo {
 namespace {
 
-using testing::Scene;
-using testing::TexturedPlane;
-
-// Forward-looking stereo pair on the body (x forward, y left, z up), 0.5 m baseline.
-Rig stereo_rig() {
-  Mat3 R_body_cam;
-  R_body_cam.col(0) = Vec3(0, -1, 0);  // camera x = right
-  R_body_cam.col(1) = Vec3(0, 0, -1);  // camera y = down
-  R_body_cam.col(2) = Vec3(1, 0, 0);   // camera z = forward
-  Rig rig;
-  for (int c = 0; c < 2; ++c) {
-    RigCamera rc;
-    rc.name = "cam" + std::to_string(c);
-    rc.camera = testing::test_pinhole();
-    rc.T_body_cam = SE3(R_body_cam, Vec3(0, c == 0 ? 0.25 : -0.25, 0));
-    rc.stereo_partner = 1 - c;
-    rig.cameras.push_back(rc);
-  }
-  return rig;
-}
-
-// A room: front wall 7 m ahead, side walls 2.5 m left/right, floor and ceiling.
-Scene room() {
-  Scene s;
-  auto plane = [&](Vec3 o, Vec3 u, Vec3 v, uint32_t seed) {
-    TexturedPlane p;
-    p.origin = o;
-    p.u_axis = u;
-    p.v_axis = v;
-    p.seed = seed;
-    s.planes.push_back(p);
-  };
-  plane(Vec3(7, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), 1);
-  plane(Vec3(0, 2.5, 0), Vec3(1, 0, 0), Vec3(0, 0, 1), 2);
-  plane(Vec3(0, -2.5, 0), Vec3(1, 0, 0), Vec3(0, 0, -1), 3);
-  plane(Vec3(0, 0, -1.4), Vec3(1, 0, 0), Vec3(0, -1, 0), 4);
-  plane(Vec3(0, 0, 1.8), Vec3(1, 0, 0), Vec3(0, 1, 0), 5);
-  return s;
-}
-
-SE3 yaw_pose(double x, double y, double yaw_deg) {
-  return SE3(so3_exp(Vec3(0, 0, yaw_deg * M_PI / 180.0)), Vec3(x, y, 0));
-}
-
-struct SyntheticWindow {
-  Rig rig = stereo_rig();
-  Scene scene = room();
-  std::vector<WindowKeyframe> keyframes;  // ground truth
-  std::vector<WindowPoint> points;        // ground truth rho
-};
-
-// Keyframes along a gentle forward path; per host camera the strongest-gradient pixel of each
-// 16x16 cell becomes a point with its exact inverse distance.
-SyntheticWindow make_window(int num_keyframes) {
-  SyntheticWindow w;
-  for (int k = 0; k < num_keyframes; ++k) {
-    WindowKeyframe kf;
-    kf.id = 100 + k;
-    kf.T_world_body = yaw_pose(0.25 * k, 0.04 * std::sin(k), k % 2 ? 1.5 : -1.0);
-    for (int c = 0; c < w.rig.size(); ++c) {
-      const SE3 T_wc = kf.T_world_body * w.rig.cameras[c].T_body_cam;
-      kf.images.push_back(w.scene.render(w.rig.cameras[c].camera, T_wc, 1.0, 0.0, 1.0, 1000 + 10 * k + c));
-      kf.affine.push_back({});
-      kf.exposure_s.push_back(0.01);
-    }
-    w.keyframes.push_back(kf);
-  }
-  for (const WindowKeyframe& kf : w.keyframes)
-    for (int c = 0; c < w.rig.size(); ++c) {
-      const cv::Mat& img = kf.images[c];
-      const Camera& cam = w.rig.cameras[c].camera;
-      for (int y0 = 8; y0 + 16 <= img.rows - 8; y0 += 16)
-        for (int x0 = 8; x0 + 16 <= img.cols - 8; x0 += 16) {
-          double best = 0;
-          Vec2 uv;
-          for (int y = y0; y < y0 + 16; ++y)
-            for (int x = x0; x < x0 + 16; ++x) {
-              const double gx = 0.5 * (img.at<float>(y, x + 1) - img.at<float>(y, x - 1));
-              const double gy = 0.5 * (img.at<float>(y + 1, x) - img.at<float>(y - 1, x));
-              if (gx * gx + gy * gy > best) {
-                best = gx * gx + gy * gy;
-                uv = Vec2(x, y);
-              }
-            }
-          if (best < 64) continue;
-          const double d = w.scene.distance(cam, kf.T_world_body * w.rig.cameras[c].T_body_cam, uv);
-          if (d <= 0) continue;
-          WindowPoint p;
-          p.host_keyframe_id = kf.id;
-          p.host_camera = c;
-          p.uv = uv;
-          p.rho = 1.0 / d;
-          w.points.push_back(p);
-        }
-    }
-  return w;
-}
+using namespace mcvo::vo::testing;
 
 // Central differences of a cost function; pose blocks (size 7) through the manifold's Plus.
 void expect_jacobians_match(const ceres::CostFunction& cost, std::vector<std::vector<double>> params,
@@ -165,17 +70,6 @@ TEST(WindowOptimizer, OptionsCheckNamesField) {
   o.linear_solver = "dense_qr";
   EXPECT_NE(o.check().find("linear_solver"), std::string::npos);
   EXPECT_THROW(WindowOptimizer(stereo_rig(), o), std::invalid_argument);
-}
-
-// V per pixel of the natural cos^4 fall-off (share 1) of a camera.
-cv::Mat cos4_vignetting(const Camera& cam) {
-  cv::Mat v(cam.height(), cam.width(), CV_32F, cv::Scalar(1.0f));
-  for (int y = 0; y < cam.height(); ++y)
-    for (int x = 0; x < cam.width(); ++x) {
-      Vec3 b;
-      if (cam.unproject(Vec2(x, y), &b)) v.at<float>(y, x) = static_cast<float>(vignetting_factor(1.0, b));
-    }
-  return v;
 }
 
 // Illumination of the Jacobian test: none, a lamp at each camera centre, the rig's own lamps.
@@ -251,61 +145,18 @@ INSTANTIATE_TEST_SUITE_P(Illumination, JacobianTest,
                                   (std::get<1>(info.param) ? "Vignetted" : "");
                          });
 
-struct PoseErrors {
-  double max_translation_m = 0, max_rotation_deg = 0;
-};
-
-PoseErrors pose_errors(const std::vector<WindowKeyframe>& a, const std::vector<WindowKeyframe>& b) {
-  PoseErrors e;
-  for (size_t k = 0; k < a.size(); ++k) {
-    const SE3 d = a[k].T_world_body.inverse() * b[k].T_world_body;
-    e.max_translation_m = std::max(e.max_translation_m, d.translation().norm());
-    e.max_rotation_deg = std::max(e.max_rotation_deg, d.rotation_angle() * 180.0 / M_PI);
-  }
-  return e;
-}
-
-double median_rho_error(const std::vector<WindowPoint>& truth, const std::vector<WindowPoint>& est) {
-  std::vector<double> e;
-  for (size_t i = 0; i < truth.size(); ++i) e.push_back(std::abs(est[i].rho / truth[i].rho - 1.0));
-  std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
-  return e[e.size() / 2];
-}
-
-void perturb(std::vector<WindowKeyframe>& kfs, std::vector<WindowPoint>& pts, uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> n(0.0, 1.0);
-  for (size_t k = 1; k < kfs.size(); ++k) {
-    Vec6 d;
-    for (int i = 0; i < 3; ++i) d(i) = 0.015 * n(rng);                // 1.5 cm per axis
-    for (int i = 3; i < 6; ++i) d(i) = 0.2 * M_PI / 180.0 * n(rng);   // 0.2 deg per axis
-    kfs[k].T_world_body = SE3::exp(d) * kfs[k].T_world_body;
-  }
-  for (WindowPoint& p : pts) p.rho *= 1.0 + 0.05 * n(rng);
-}
-
-// The images of a window as a camera with the natural cos^4 fall-off takes them, with the map.
-void vignette(SyntheticWindow* w) {
-  for (WindowKeyframe& kf : w->keyframes) {
-    kf.vignetting.clear();
-    for (int c = 0; c < w->rig.size(); ++c) {
-      const cv::Mat v = cos4_vignetting(w->rig.cameras[c].camera);
-      kf.images[c] = kf.images[c].mul(v);
-      kf.vignetting.push_back(v);
-    }
-  }
-}
-
-class ConvergenceTest : public ::testing::TestWithParam<bool> {};
+// (vignetted images, solver)
+class ConvergenceTest : public ::testing::TestWithParam<std::tuple<bool, std::string>> {};
 
 TEST_P(ConvergenceTest, ConvergesBackToGroundTruth) {
   SyntheticWindow w = make_window(4);
-  if (GetParam()) vignette(&w);
+  if (std::get<0>(GetParam())) vignette(&w);
   std::vector<WindowKeyframe> kfs = w.keyframes;
   std::vector<WindowPoint> pts = w.points;
   perturb(kfs, pts, 5);
   const PoseErrors before = pose_errors(w.keyframes, kfs);
   WindowOptions o;
+  o.solver = std::get<1>(GetParam());
   o.max_iterations = 15;
   o.max_points_per_camera = 2000;
   WindowOptimizer opt(w.rig, o);
@@ -325,14 +176,28 @@ TEST_P(ConvergenceTest, ConvergesBackToGroundTruth) {
   EXPECT_LT(s.new_outliers, static_cast<int>(pts.size() / 50));
 }
 
-INSTANTIATE_TEST_SUITE_P(Images, ConvergenceTest, ::testing::Values(false, true),
-                         [](const auto& info) { return info.param ? "Vignetted" : "Flat"; });
+INSTANTIATE_TEST_SUITE_P(Images, ConvergenceTest,
+                         ::testing::Combine(::testing::Values(false, true), ::testing::Values("native", "ceres")),
+                         [](const auto& info) {
+                           return std::string(std::get<0>(info.param) ? "Vignetted" : "Flat") + "_" +
+                                  std::get<1>(info.param);
+                         });
 
-TEST(WindowOptimizer, BudgetIsSharedByHostKeyframes) {
+// The window tests that hold for either solver.
+class SolverTest : public ::testing::TestWithParam<std::string> {
+ protected:
+  WindowOptions options() const {
+    WindowOptions o;
+    o.solver = GetParam();
+    return o;
+  }
+};
+
+TEST_P(SolverTest, BudgetIsSharedByHostKeyframes) {
   SyntheticWindow w = make_window(3);
   std::vector<WindowKeyframe> kfs = w.keyframes;
   std::vector<WindowPoint> pts = w.points;
-  WindowOptions o;
+  WindowOptions o = options();
   o.max_iterations = 1;
   o.max_points_per_camera = 60;
   WindowOptimizer opt(w.rig, o);
@@ -347,13 +212,13 @@ TEST(WindowOptimizer, BudgetIsSharedByHostKeyframes) {
     }
 }
 
-TEST(WindowOptimizer, MarginalizedWindowStaysAtGroundTruth) {
+TEST_P(SolverTest, MarginalizedWindowStaysAtGroundTruth) {
   // Optimise, marginalise the oldest keyframe, perturb the rest again and re-optimise: the prior
   // must keep the gauge (nothing fixed any more) and must not pull the solution off.
   SyntheticWindow w = make_window(4);
   std::vector<WindowKeyframe> kfs = w.keyframes;
   std::vector<WindowPoint> pts = w.points;
-  WindowOptions o;
+  WindowOptions o = options();
   o.max_iterations = 10;
   o.max_points_per_camera = 2000;
   WindowOptimizer opt(w.rig, o);
@@ -387,13 +252,13 @@ TEST(WindowOptimizer, MarginalizedWindowStaysAtGroundTruth) {
   EXPECT_LT(after.max_rotation_deg, 0.05);
 }
 
-TEST(WindowOptimizer, SecondMarginalizationKeepsFirstEstimates) {
+TEST_P(SolverTest, SecondMarginalizationKeepsFirstEstimates) {
   // Two marginalisations in a row: states already in the prior keep their linearisation point
   // (first estimate) while the window moves on, and the window still converges to the truth.
   SyntheticWindow w = make_window(4);
   std::vector<WindowKeyframe> kfs = w.keyframes;
   std::vector<WindowPoint> pts = w.points;
-  WindowOptions o;
+  WindowOptions o = options();
   o.max_iterations = 8;
   o.max_points_per_camera = 2000;
   WindowOptimizer opt(w.rig, o);
@@ -425,6 +290,9 @@ TEST(WindowOptimizer, SecondMarginalizationKeepsFirstEstimates) {
   EXPECT_LT(after.max_translation_m, 0.005);
   EXPECT_LT(after.max_rotation_deg, 0.05);
 }
+
+INSTANTIATE_TEST_SUITE_P(Solver, SolverTest, ::testing::Values("native", "ceres"),
+                         [](const auto& info) { return info.param; });
 
 }  // namespace
 }  // namespace mcvo::vo
