@@ -142,14 +142,21 @@ void check_count(const Line& l, size_t expected_min, size_t expected_max, const 
   }
 }
 
-// Throws on unsorted stamps; on duplicates too unless keep_first (then drops the later rows).
+// Throws on unsorted stamps; on duplicates too unless keep_first (then drops the later rows) or
+// keep_all (then keeps them); *repeated counts the rows with a repeated stamp.
 int check_sorted(Trajectory& tr, const std::vector<int>& line_numbers, const std::string& path,
-                 bool keep_first = false) {
-  int dropped = 0;
+                 bool keep_first = false, bool keep_all = false, int* repeated = nullptr) {
+  int dropped = 0, rep = 0;
   Trajectory out;
   out.reserve(tr.size());
   for (size_t i = 0; i < tr.size(); ++i) {
     if (i > 0 && tr[i].t_ns == tr[i - 1].t_ns) {
+      ++rep;
+      if (repeated) *repeated = rep;
+      if (keep_all) {
+        out.push_back(tr[i]);
+        continue;
+      }
       if (keep_first) {
         ++dropped;
         continue;
@@ -327,7 +334,7 @@ TrajectoryFormat detect_trajectory_format(const std::string& path) {
 }
 
 Trajectory read_trajectory(const std::string& path, TrajectoryFormat format,
-                           const TrajectoryReadOptions& options, int* dropped) {
+                           const TrajectoryReadOptions& options, int* dropped, int* repeated) {
   Parsed p;
   switch (format) {
     case TrajectoryFormat::kTum: p = read_tum(path); break;
@@ -336,7 +343,9 @@ Trajectory read_trajectory(const std::string& path, TrajectoryFormat format,
       p = read_kitti(path, options.kitti_times_path, options.kitti_rate_hz);
       break;
   }
-  const int n = check_sorted(p.tr, p.lines, p.stamp_file, options.keep_first_of_duplicate_stamps);
+  if (repeated) *repeated = 0;
+  const int n = check_sorted(p.tr, p.lines, p.stamp_file, options.keep_first_of_duplicate_stamps,
+                             options.keep_duplicate_stamps, repeated);
   if (dropped) *dropped = n;
   return std::move(p.tr);
 }

@@ -31,15 +31,20 @@ Trajectory read_trajectory(const std::string& path, TrajectoryFormat format,
 
 // Options of the reader overload below. Real files are not always clean: the TUM fr2/desk
 // ground truth repeats a timestamp (rounded to 0.1 ms); keep_first_of_duplicate_stamps drops the
-// later rows of a repeated stamp instead of throwing (unsorted rows still throw).
+// later rows of a repeated stamp instead of throwing; keep_duplicate_stamps keeps every row (as
+// evo and the TUM tools read them; the harness associates each on its own). Unsorted rows
+// still throw.
 struct TrajectoryReadOptions {
   std::string kitti_times_path;
   double kitti_rate_hz = 10.0;
   bool keep_first_of_duplicate_stamps = false;
+  bool keep_duplicate_stamps = false;
 };
-// dropped (if given) receives the number of rows dropped as duplicates.
+// dropped (if given) receives the number of rows dropped as duplicates; repeated (if given) the
+// number of rows whose stamp equals the previous row's (dropped or kept).
 Trajectory read_trajectory(const std::string& path, TrajectoryFormat format,
-                           const TrajectoryReadOptions& options, int* dropped = nullptr);
+                           const TrajectoryReadOptions& options, int* dropped = nullptr,
+                           int* repeated = nullptr);
 
 // Writers go to a temporary file renamed into place.
 void write_tum(const std::string& path, const Trajectory& trajectory);

@@ -19,16 +19,34 @@ std::string frames_csv(const std::vector<FrameStatus>& st, int ncam) {
   os << ",keyframe_id,is_keyframe,track_ms,frame_ms,segment,resets,hypotheses\n";
   char buf[64];
   for (const auto& s : st) {
-    os << s.t_ns << ',' << to_string(s.quality) << ',' << to_string(s.stage) << ',' << s.num_observations << ','
-       << s.inliers << ',';
-    std::snprintf(buf, sizeof buf, "%.4f", s.photometric_rmse);
-    os << buf;
+    os << s.t_ns << ',' << to_string(s.quality) << ',' << to_string(s.stage) << ',';
+    // The tracking indicators exist only for frames the tracker gave a pose; a lost frame or the
+    // first frame of a segment (a keyframe made, nothing tracked) has none: `nan`, not 0.
+    if (s.stage == Stage::kTracking && s.has_pose) {
+      std::snprintf(buf, sizeof buf, "%.4f", s.photometric_rmse);
+      os << s.num_observations << ',' << s.inliers << ',' << buf;
+    } else {
+      os << "nan,nan,nan";
+    }
     for (int c = 0; c < ncam; ++c) os << ',' << (c < static_cast<int>(s.active_per_camera.size()) ? s.active_per_camera[c] : 0);
     os << ',' << s.keyframe_id << ',' << (s.is_keyframe ? 1 : 0) << ',';
     std::snprintf(buf, sizeof buf, "%.3f,%.3f", s.track_ms, s.frame_ms);
     os << buf << ',' << s.segment << ',' << s.resets << ',' << s.hypotheses_tried << '\n';
   }
   return os.str();
+}
+
+Trajectory camera_trajectory_every_frame(const std::vector<FrameStatus>& st, const SE3& T_body_cam) {
+  Trajectory out;
+  out.reserve(st.size());
+  const auto first = std::find_if(st.begin(), st.end(), [](const FrameStatus& s) { return s.has_pose; });
+  const SE3 T_c0_world = first == st.end() ? SE3() : (first->T_world_body * T_body_cam).inverse();
+  SE3 last;  // identity until the first pose
+  for (const auto& s : st) {
+    if (s.has_pose) last = T_c0_world * s.T_world_body * T_body_cam;
+    out.push_back({s.t_ns, last});
+  }
+  return out;
 }
 
 std::vector<std::vector<unsigned char>> overlay_pngs(const VoSystem& vo, const MultiFrame& frame) {

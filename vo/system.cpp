@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/tracking_contract.hpp"
 #include "vo/depth_init.hpp"
 #include "vo/local_mapper.hpp"
 #include "vo/selection.hpp"
@@ -24,17 +25,17 @@ SE3 scale_motion(const SE3& T, double s) { return SE3::exp(T.log() * s); }
 
 const char* to_string(Quality q) {
   switch (q) {
-    case Quality::kGood: return "good";
-    case Quality::kBad: return "bad";
-    case Quality::kLost: return "lost";
+    case Quality::kGood: return tracking::kQualityGood.data();
+    case Quality::kBad: return tracking::kQualityBad.data();
+    case Quality::kLost: return tracking::kQualityLost.data();
   }
   return "?";
 }
 const char* to_string(Stage s) {
   switch (s) {
-    case Stage::kInitialising: return "initialising";
-    case Stage::kTracking: return "tracking";
-    case Stage::kRelocalising: return "relocalising";
+    case Stage::kInitialising: return tracking::kStageInitialising.data();
+    case Stage::kTracking: return tracking::kStageTracking.data();
+    case Stage::kRelocalising: return tracking::kStageRelocalising.data();
   }
   return "?";
 }
@@ -190,8 +191,9 @@ FrameStatus VoSystem::process(const MultiFrame& frame) {
   FramePyramids pyr = build_frame_pyramids(frame, rig_, pyramid_levels_, &photometric_);
 
   if (!reference_) {
-    // (Re)initialise from stereo: a new segment starting where the last one ended.
-    st.stage = segment_ < 0 || resets_ == 0 ? Stage::kInitialising : Stage::kRelocalising;
+    // (Re)initialise from stereo: a new segment starting where the last one ended. Stage as in
+    // core/tracking_contract.hpp: initialising until the first segment, relocalising after.
+    st.stage = segment_ < 0 ? Stage::kInitialising : Stage::kRelocalising;
     SE3 T_wb = SE3::identity();
     for (auto it = statuses_.rbegin(); it != statuses_.rend(); ++it)
       if (it->has_pose) {

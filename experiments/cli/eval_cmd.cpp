@@ -23,10 +23,10 @@ using namespace mcvo::harness;
 
 struct EvalArgs {
   EvalFiles files;
-  std::string align = "se3", assoc = "nearest", segments, delta_unit = "frames";
+  std::string align = "se3", assoc = "nearest", segments, delta_unit = "frames", degenerate_roll = "orientation";
   int align_first_n = 0, step = 10;
   double max_diff = 0.01, max_gap = 0.1, offset = 0.0, delta = 1.0;
-  bool one_to_one = false, all_pairs = false, force = false;
+  bool one_to_one = false, all_pairs = false, force = false, allow_duplicate_stamps = false;
   std::string per_frame, json, csv, md, plots;
 };
 
@@ -98,6 +98,11 @@ void make_plots_dir(const std::string& plots, const std::string& command) {
 }
 
 void run_eval(const EvalArgs& a) {
+  if (a.allow_duplicate_stamps) {
+    std::cerr << "mcvo: warning: --allow-duplicate-stamps is deprecated and has no effect: repeated "
+                 "timestamps are kept by default (each row associated on its own, as evo); "
+                 "--strict-stamps refuses them\n";
+  }
   check_outputs("eval", {{"--json", a.json}, {"--csv", a.csv}, {"--md", a.md}, {"--per-frame", a.per_frame}}, a.plots,
                 {a.files.gt, a.files.est, a.files.frames, a.files.gt_times, a.files.est_times}, a.force);
   EvalOptions o;
@@ -108,6 +113,7 @@ void run_eval(const EvalArgs& a) {
   o.assoc.one_to_one = a.one_to_one;
   o.align.method = parse_align_method(a.align);
   o.align.first_n = a.align_first_n;
+  o.align.degenerate_roll = parse_degenerate_roll(a.degenerate_roll);
   o.rpe.delta = a.delta;
   if (a.delta_unit == "frames") o.rpe.unit = DeltaUnit::kFrames;
   else if (a.delta_unit == "m") o.rpe.unit = DeltaUnit::kMeters;
@@ -137,7 +143,8 @@ void run_eval(const EvalArgs& a) {
   } catch (const InputError& e) {
     if (e.expected().find("duplicate of line") == std::string::npos) throw;
     throw InputError(e.file(), e.line(), e.key(),
-                     e.expected() + "; pass --allow-duplicate-stamps to keep the first of each");
+                     e.expected() + "; without --strict-stamps each row of a repeated stamp is kept and "
+                                    "associated on its own, as evo does");
   }
   std::cout << summary_text(r, false);
   // Warnings (no RPE pair, frames.csv from another run, ...) on stderr, where they are seen.
@@ -247,10 +254,16 @@ void register_eval_commands(CLI::App& app) {
   e->add_option("--est-format", ea->files.est_format, "tum|kitti|euroc (default: detect from content)");
   e->add_option("--gt-times", ea->files.gt_times, "KITTI times file for the ground truth (default: 10 Hz by index)");
   e->add_option("--est-times", ea->files.est_times, "KITTI times file for the estimate (default: 10 Hz by index)");
-  e->add_flag("--allow-duplicate-stamps", ea->files.keep_first_of_duplicate_stamps,
-              "Keep the first of rows with a repeated timestamp instead of failing");
+  e->add_flag("--strict-stamps", ea->files.strict_stamps,
+              "Refuse trajectories with a repeated timestamp (default: keep every row, as evo)");
+  e->add_flag("--allow-duplicate-stamps", ea->allow_duplicate_stamps,
+              "Deprecated, no effect: repeated timestamps are kept by default");
   e->add_option("--align", ea->align, "none|se3|sim3|first")->capture_default_str();
   e->add_option("--align-first-n", ea->align_first_n, "Align on the first N matched poses only (0 = all)")
+      ->capture_default_str();
+  e->add_option("--degenerate-roll", ea->degenerate_roll,
+                 "se3/sim3 on nearly collinear positions: take the rotation about the travel axis from "
+                 "orientation|first-pose, or positions (Umeyama as is; no rotation error reported)")
       ->capture_default_str();
   e->add_option("--assoc", ea->assoc, "nearest|interp")->capture_default_str();
   e->add_flag("--one-to-one", ea->one_to_one, "nearest: greedy one-to-one matching (TUM associate.py)");

@@ -96,6 +96,84 @@ TEST(Alignment, WarnsOnNearlyStraightPath) {
   EXPECT_FALSE(umeyama(curve, curve, false).near_rank_one);
 }
 
+// A straight path (exactly collinear positions) seen in another frame with a known rotation
+// offset, including a roll about the travel axis that positions cannot see: the orientations fix
+// it, the alignment is exact and says it was degenerate.
+TEST(Alignment, StraightPathWithKnownRotationOffsetIsRecoveredFromOrientations) {
+  std::vector<SE3> gt, est;
+  const SE3 T(Mat3(Eigen::AngleAxisd(0.7, Vec3::UnitZ()) * Eigen::AngleAxisd(0.9, Vec3::UnitX())), Vec3(5, -1, 2));
+  for (int i = 0; i < 50; ++i) {
+    // Heading along x, the body yawing and pitching a little (a car on a straight, bumpy road).
+    const Mat3 R(Eigen::AngleAxisd(0.05 * std::sin(0.3 * i), Vec3::UnitZ()) *
+                 Eigen::AngleAxisd(0.02 * std::cos(0.2 * i), Vec3::UnitY()));
+    gt.emplace_back(R, Vec3(1.5 * i, 0, 0));
+    est.push_back(T.inverse() * gt.back());
+  }
+  for (AlignMethod m : {AlignMethod::kSe3, AlignMethod::kSim3}) {
+    AlignmentOptions o;
+    o.method = m;
+    const Alignment al = align(gt, est, o);
+    EXPECT_TRUE(al.near_rank_one);
+    EXPECT_EQ(al.roll_source, "orientation");
+    EXPECT_LT((al.R - T.rotation()).norm(), 1e-9);
+    EXPECT_LT((al.t - T.translation()).norm(), 1e-9);
+    EXPECT_NEAR(al.scale, 1.0, 1e-12);
+    std::vector<SE3> aligned;
+    for (const auto& e : est) aligned.push_back(al.apply(e));
+    const AteResult ate = compute_ate(gt, aligned);
+    EXPECT_LT(ate.trans_m.max, 1e-9);
+    EXPECT_LT(ate.rot_deg.max, 1e-6);
+    o.degenerate_roll = DegenerateRoll::kFirstPose;
+    EXPECT_LT((align(gt, est, o).R - T.rotation()).norm(), 1e-9);
+  }
+}
+
+// A nearly straight path whose small lateral wiggle the estimate gets wrong (mirrored: the error
+// is the same size as the wiggle), orientations exact: SE(3) Umeyama on positions rolls the
+// estimate by 180 deg about the travel axis to fit the wiggle; the degenerate alignment keeps the
+// orientations' roll (0) and the rotation error stays at its true value, 0.
+TEST(Alignment, RankOnePathWhereUmeyamaFlipsIsKeptUpright) {
+  std::vector<SE3> gt, est;
+  for (int i = 0; i < 60; ++i) {
+    // Symmetric about x = 0 with even wiggles: the travel axis is exactly x for both.
+    const double x = i - 29.5, w = 0.05 * std::cos(0.5 * x), h = 0.03 * std::cos(0.37 * x);
+    gt.emplace_back(Quat::Identity(), Vec3(x, w, h));
+    est.emplace_back(Quat::Identity(), Vec3(x, -w, -h));
+  }
+  std::vector<Vec3> src, dst;
+  for (size_t i = 0; i < gt.size(); ++i) {
+    src.push_back(est[i].translation());
+    dst.push_back(gt[i].translation());
+  }
+  const Alignment plain = umeyama(src, dst, false);
+  EXPECT_NEAR(Eigen::AngleAxisd(plain.R).angle(), M_PI, 1e-6);  // the flip the issue saw
+  AlignmentOptions o;
+  const Alignment al = align(gt, est, o);
+  EXPECT_TRUE(al.near_rank_one);
+  EXPECT_LT(al.sv_ratio, 0.05);
+  EXPECT_EQ(al.roll_source, "orientation");
+  EXPECT_LT(Eigen::AngleAxisd(al.R).angle(), 1e-9);
+  std::vector<SE3> aligned;
+  for (const auto& e : est) aligned.push_back(al.apply(e));
+  EXPECT_LT(compute_ate(gt, aligned).rot_deg.max, 1e-6);
+  // Asking for evo's behaviour: the roll is undetermined and says so.
+  o.degenerate_roll = DegenerateRoll::kPositions;
+  const Alignment evo_like = align(gt, est, o);
+  EXPECT_FALSE(evo_like.rotation_determined());
+  EXPECT_NEAR(Eigen::AngleAxisd(evo_like.R).angle(), M_PI, 1e-6);
+}
+
+// Above the threshold (a curve) the alignment is Umeyama's, as evo's.
+TEST(Alignment, CurvedPathIsNotDegenerate) {
+  const auto gt = wiggly_path(200);
+  std::vector<SE3> est;
+  for (const auto& g : gt) est.push_back(some_transform() * g);
+  const Alignment al = align(gt, est, AlignmentOptions{});
+  EXPECT_FALSE(al.near_rank_one);
+  EXPECT_EQ(al.roll_source, "positions");
+  EXPECT_GT(al.sv_ratio, 0.05);
+}
+
 TEST(Alignment, FirstPoseAndFirstN) {
   const auto gt = wiggly_path(100);
   const SE3 T = some_transform();

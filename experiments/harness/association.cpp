@@ -24,13 +24,21 @@ std::string AssociationOptions::check() const {
 
 namespace {
 
-// Index of the stamp in sorted `ts` nearest to t.
+// Index of the stamp in sorted (non-decreasing) `ts` nearest to t; among equal distances the
+// lowest index, as evo's np.argmin (so a repeated stamp pairs with its first row).
 size_t nearest_index(const std::vector<int64_t>& ts, int64_t t) {
   auto it = std::lower_bound(ts.begin(), ts.end(), t);
-  if (it == ts.end()) return ts.size() - 1;
-  if (it == ts.begin()) return 0;
-  const size_t j = static_cast<size_t>(it - ts.begin());
-  return (ts[j] - t) < (t - ts[j - 1]) ? j : j - 1;
+  size_t j;
+  if (it == ts.end()) {
+    j = ts.size() - 1;
+  } else if (it == ts.begin()) {
+    return 0;
+  } else {
+    j = static_cast<size_t>(it - ts.begin());
+    if (!((ts[j] - t) < (t - ts[j - 1]))) j = j - 1;
+  }
+  while (j > 0 && ts[j - 1] == ts[j]) --j;  // lower_bound already gives the first when ts[j] >= t
+  return j;
 }
 
 std::vector<int64_t> stamps(const Trajectory& tr, int64_t offset_ns) {
@@ -108,20 +116,10 @@ Association associate(const Trajectory& gt, const Trajectory& est, const Associa
     }
   }
   if (!pairs.empty()) {
+    // As evo: every pair is kept, so when the estimate is the longer trajectory one estimate pose
+    // may pair with two ground-truth stamps, and each row of a repeated stamp is paired on its own.
     std::sort(pairs.begin(), pairs.end());
-    // When the estimate is the longer trajectory one estimate stamp can be nearest to two gt
-    // stamps: keep the closer so every estimate pose appears once.
-    std::vector<std::pair<size_t, size_t>> unique;
-    for (const auto& p : pairs) {
-      if (!unique.empty() && unique.back().first == p.first) {
-        if (std::llabs(tg[p.second] - te[p.first]) < std::llabs(tg[unique.back().second] - te[p.first])) {
-          unique.back() = p;
-        }
-        continue;
-      }
-      unique.push_back(p);
-    }
-    for (const auto& [i, j] : unique) {
+    for (const auto& [i, j] : pairs) {
       a.t_ns.push_back(est[i].t_ns);
       a.T_world_gt.push_back(gt[j].T_world_body);
       a.T_world_est.push_back(est[i].T_world_body);

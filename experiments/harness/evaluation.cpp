@@ -49,9 +49,16 @@ EvalResult evaluate(const Trajectory& gt, const Trajectory& est, const EvalOptio
   r.assoc = associate(gt, est, o.assoc, r.gt_name, r.est_name);
   r.alignment = align(r.assoc.T_world_gt, r.assoc.T_world_est, o.align);
   if (r.alignment.near_rank_one) {
-    r.warnings.push_back("positions nearly collinear (covariance eigenvalue ratio " +
-                         fmt(r.alignment.eigen_ratio, 3) +
-                         "): the rotation about the path direction is poorly determined by the alignment");
+    const std::string what = "positions nearly collinear (singular value ratio " + fmt(r.alignment.sv_ratio, 3) +
+                             " < " + fmt(o.align.rank_one_sv_ratio, 3) + "): ";
+    if (r.alignment.rotation_determined()) {
+      r.warnings.push_back(what + "the rotation about the travel axis was taken from the " +
+                           (r.alignment.roll_source == "first-pose" ? "first pose's orientation"
+                                                                    : "orientations (least squares)"));
+    } else {
+      r.warnings.push_back(what + "the rotation about the travel axis is undetermined; no rotation error is "
+                                  "reported");
+    }
   }
   if (r.alignment.reflection_corrected) {
     r.warnings.push_back("Umeyama SVD gave a reflection; corrected to the nearest rotation");
@@ -75,6 +82,7 @@ EvalResult evaluate(const Trajectory& gt, const Trajectory& est, const EvalOptio
   for (const auto& s : gt) gt_t.push_back(s.t_ns);
   for (const auto& s : est) est_t.push_back(s.t_ns);
   r.tracking = frames ? tracking_from_frames(*frames) : tracking_from_counts(gt_t, est_t, r.assoc.size());
+  for (const auto& w : r.tracking.warnings) r.warnings.push_back(w);
 
   // Per-frame table, joined with frames.csv by nearest stamp within max_diff.
   std::vector<std::string> cols = {"t_ns", "t_s", "dist_m", "pos_err_m", "rot_err_deg",
@@ -106,7 +114,8 @@ EvalResult evaluate(const Trajectory& gt, const Trajectory& est, const EvalOptio
     const Vec3 g = G[i].translation(), e = P[i].translation();
     std::vector<std::string> row = {std::to_string(r.assoc.t_ns[i]), seconds_text(r.assoc.t_ns[i]),
                                     fmt(r.dist_m[i], 9), fmt(r.ate.trans_err_m[i], 9),
-                                    fmt(r.ate.rot_err_deg[i], 9), fmt(g.x(), 9), fmt(g.y(), 9), fmt(g.z(), 9),
+                                    r.alignment.rotation_determined() ? fmt(r.ate.rot_err_deg[i], 9) : "",
+                                    fmt(g.x(), 9), fmt(g.y(), 9), fmt(g.z(), 9),
                                     fmt(e.x(), 9), fmt(e.y(), 9), fmt(e.z(), 9)};
     if (frames) {
       const int64_t t = r.assoc.t_ns[i];
@@ -169,9 +178,10 @@ EvalResult evaluate_files(const EvalFiles& f, const EvalOptions& o) {
   go.kitti_times_path = f.gt_times;
   eo.kitti_times_path = f.est_times;
   go.keep_first_of_duplicate_stamps = eo.keep_first_of_duplicate_stamps = f.keep_first_of_duplicate_stamps;
-  int dg = 0, de = 0;
-  const Trajectory gt = read_trajectory(gt_path, gf, go, &dg);
-  const Trajectory est = read_trajectory(f.est, ef, eo, &de);
+  go.keep_duplicate_stamps = eo.keep_duplicate_stamps = !f.strict_stamps && !f.keep_first_of_duplicate_stamps;
+  int dg = 0, de = 0, rg = 0, re = 0;
+  const Trajectory gt = read_trajectory(gt_path, gf, go, &dg, &rg);
+  const Trajectory est = read_trajectory(f.est, ef, eo, &de, &re);
   std::optional<Table> frames;
   if (!f.frames.empty()) frames = Table::read_csv(f.frames);
   EvalResult r;
@@ -190,9 +200,16 @@ EvalResult evaluate_files(const EvalFiles& f, const EvalOptions& o) {
   r.gt_format = fmt_name(gf);
   r.est_format = fmt_name(ef);
   r.duplicates_dropped = dg + de;
+  r.duplicate_stamps_gt = rg;
+  r.duplicate_stamps_est = re;
   if (dg + de > 0) {
     r.warnings.push_back("dropped " + std::to_string(dg) + " ground-truth and " + std::to_string(de) +
                          " estimate rows with a repeated timestamp (kept the first)");
+  } else if (rg + re > 0) {
+    // One warning for all of them; --strict-stamps refuses such files.
+    r.warnings.push_back(std::to_string(rg) + " ground-truth and " + std::to_string(re) +
+                         " estimate rows repeat the previous row's timestamp: kept and associated each on "
+                         "its own, as evo does");
   }
   return r;
 }
@@ -215,6 +232,8 @@ nlohmann::json to_json(const EvalResult& r) {
   j["gt_poses"] = r.gt_poses;
   j["est_poses"] = r.est_poses;
   j["duplicates_dropped"] = r.duplicates_dropped;
+  j["duplicate_stamps_gt"] = r.duplicate_stamps_gt;
+  j["duplicate_stamps_est"] = r.duplicate_stamps_est;
   j["matched"] = r.assoc.size();
   j["assoc"] = r.assoc.method;
   j["assoc_max_diff_s"] = r.options.assoc.max_diff_s;
@@ -230,9 +249,25 @@ nlohmann::json to_json(const EvalResult& r) {
   j["align_translation"] = {r.alignment.t.x(), r.alignment.t.y(), r.alignment.t.z()};
   j["align_near_rank_one"] = r.alignment.near_rank_one;
   j["align_eigen_ratio"] = r.alignment.eigen_ratio;
+  j["align_sv_ratio"] = r.alignment.sv_ratio;
   j["align_reflection_corrected"] = r.alignment.reflection_corrected;
+  // Flat copies for tables (experiments/runner/summary.cpp reads align_degenerate).
+  j["align_degenerate"] = r.alignment.near_rank_one;
+  j["align_roll_source"] = r.alignment.roll_source;
+  j["alignment"] = {{"method", to_string(r.alignment.method)},
+                    {"degenerate", r.alignment.near_rank_one},
+                    {"roll_source", r.alignment.roll_source},
+                    {"rotation_determined", r.alignment.rotation_determined()},
+                    {"sv_ratio", r.alignment.sv_ratio},
+                    {"sv_ratio_threshold", r.options.align.rank_one_sv_ratio}};
   put_stats("ate_trans", "m", r.ate.trans_m);
   put_stats("ate_rot", "deg", r.ate.rot_deg);
+  if (!r.alignment.rotation_determined()) {
+    // A rotation error from an undetermined alignment is no measurement (it can read 180 deg).
+    for (const char* k : {"ate_rot_rmse_deg", "ate_rot_mean_deg", "ate_rot_median_deg", "ate_rot_std_deg",
+                          "ate_rot_min_deg", "ate_rot_max_deg"})
+      j[k] = nullptr;
+  }
   put_stats("rpe_trans", "m", r.rpe.trans_m);
   put_stats("rpe_rot", "deg", r.rpe.rot_deg);
   if (r.rpe.pairs.empty()) {
@@ -273,8 +308,18 @@ nlohmann::json to_json(const EvalResult& r) {
   j["frames"] = r.tracking.frames;
   j["valid_frames"] = r.tracking.valid;
   j["success_rate"] = r.tracking.success_rate;
-  j["resets"] = r.tracking.resets;
-  j["relocalisations"] = r.tracking.relocalisations;
+  if (r.tracking.source == "frames.csv") {
+    j["lost_frames"] = r.tracking.lost;
+    j["segments"] = r.tracking.segments;
+    j["resets"] = r.tracking.resets;
+    j["relocalisations"] = r.tracking.relocalisations;
+  } else {
+    // Without the VO's frames table neither losses nor segments are seen: unknown, not 0.
+    j["lost_frames"] = r.tracking.frames - r.tracking.valid;
+    j["segments"] = nullptr;
+    j["resets"] = nullptr;
+    j["relocalisations"] = nullptr;
+  }
   j["lost_intervals"] = r.tracking.lost_intervals_ns.size();
   json lost = json::array();
   for (const auto& [a, b] : r.tracking.lost_intervals_ns) lost.push_back({ns_to_s(a), ns_to_s(b)});
@@ -296,8 +341,14 @@ std::string summary_text(const EvalResult& r, bool with_warnings) {
   s << "ATE trans [m]:   rmse " << fmt(r.ate.trans_m.rmse) << "  mean " << fmt(r.ate.trans_m.mean) << "  median "
     << fmt(r.ate.trans_m.median) << "  std " << fmt(r.ate.trans_m.std) << "  min " << fmt(r.ate.trans_m.min)
     << "  max " << fmt(r.ate.trans_m.max) << "\n";
-  s << "ATE rot [deg]:   rmse " << fmt(r.ate.rot_deg.rmse) << "  mean " << fmt(r.ate.rot_deg.mean) << "  max "
-    << fmt(r.ate.rot_deg.max) << "\n";
+  if (r.alignment.rotation_determined()) {
+    s << "ATE rot [deg]:   rmse " << fmt(r.ate.rot_deg.rmse) << "  mean " << fmt(r.ate.rot_deg.mean) << "  max "
+      << fmt(r.ate.rot_deg.max);
+    if (r.alignment.near_rank_one) s << "  (degenerate alignment: roll from " << r.alignment.roll_source << ")";
+    s << "\n";
+  } else {
+    s << "ATE rot [deg]:   n/a (degenerate alignment: the rotation about the travel axis is undetermined)\n";
+  }
   s << "RPE (delta " << r.options.rpe.delta << (r.options.rpe.unit == DeltaUnit::kFrames ? " frames" : " m")
     << (r.options.rpe.all_pairs ? ", all pairs" : "") << ", " << r.rpe.pairs.size() << " pairs): ";
   if (r.rpe.pairs.empty()) s << "n/a (no pair)\n";
@@ -310,7 +361,14 @@ std::string summary_text(const EvalResult& r, bool with_warnings) {
   }
   s << "end-point drift: " << fixed(r.endpoint.pct, 3) << " % of " << fixed(r.endpoint.path_m, 1) << " m\n";
   s << "tracking:        success " << fixed(100.0 * r.tracking.success_rate, 1) << " % (" << r.tracking.source
-    << "), resets " << r.tracking.resets << ", lost intervals " << r.tracking.lost_intervals_ns.size() << "\n";
+    << ")";
+  if (r.tracking.source == "frames.csv") {
+    s << ", " << r.tracking.lost << " lost frames, segments " << r.tracking.segments << ", resets "
+      << r.tracking.resets << ", lost intervals " << r.tracking.lost_intervals_ns.size();
+  } else {
+    s << ", resets unknown (no frames.csv)";
+  }
+  s << "\n";
   if (with_warnings)
     for (const auto& w : r.warnings) s << "warning: " << w << "\n";
   return s.str();
@@ -331,11 +389,12 @@ std::string markdown_table(const std::vector<std::pair<std::string, nlohmann::js
   s << "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& [label, j] : rows) {
     const double succ = j.value("success_rate", 0.0) * 100.0;
-    s << "| " << label << " | " << j.value("matched", 0) << " | " << j.value("align", std::string("?")) << " | "
+    s << "| " << label << " | " << j.value("matched", 0) << " | " << j.value("align", std::string("?"))
+      << (j.value("align_degenerate", false) ? " (degenerate)" : "") << " | "
       << cell(j, "ate_trans_rmse_m", 4) << " | " << cell(j, "ate_rot_rmse_deg", 3) << " | "
       << cell(j, "rpe_trans_rmse_m", 4) << " | " << cell(j, "rpe_rot_rmse_deg", 3) << " | "
       << cell(j, "kitti_t_err_pct", 3) << " | " << cell(j, "kitti_r_err_deg_per_m", 5) << " | "
-      << cell(j, "endpoint_drift_pct", 3) << " | " << fixed(succ, 1) << " | " << j.value("resets", 0) << " |\n";
+      << cell(j, "endpoint_drift_pct", 3) << " | " << fixed(succ, 1) << " | " << cell(j, "resets", 0) << " |\n";
   }
   return s.str();
 }

@@ -26,7 +26,8 @@ struct EvalResult {
   std::string gt_name = "ground truth", est_name = "estimate";
   std::string gt_format, est_format;
   size_t gt_poses = 0, est_poses = 0;
-  int duplicates_dropped = 0;
+  int duplicates_dropped = 0;                  // rows dropped (keep_first_of_duplicate_stamps only)
+  int duplicate_stamps_gt = 0, duplicate_stamps_est = 0;  // rows repeating the previous row's stamp
   EvalOptions options;
   Association assoc;
   Alignment alignment;
@@ -50,6 +51,9 @@ struct EvalFiles {
   std::string gt_format, est_format;   // "" = detect from content
   std::string gt_times, est_times;     // KITTI times files
   std::string frames;                  // frames.csv ("" = none)
+  // Rows with a repeated stamp: by default kept and each associated on its own (as evo and the
+  // TUM tools); strict_stamps refuses them (InputError); keep_first drops all but the first.
+  bool strict_stamps = false;
   bool keep_first_of_duplicate_stamps = false;
 };
 // A dataset directory -> its mav0/state_groundtruth_estimate0/data.csv; a file -> itself.

@@ -47,35 +47,87 @@ TEST(Evaluation, Kitti00OrbSlam2GivesPublishedTrel) {
   expect_finite_report(r);
 }
 
+// Each reference file's ATE pinned to an independent computation: evo's association
+// (sync.associate_trajectories: for each stamp of the shorter trajectory np.argmin over the other,
+// max_diff 0.01 s) or, for interp, lerp/slerp of the ground truth at each estimate stamp (bracket
+// <= 0.1 s), then Umeyama as evo's geometry.umeyama_alignment, in numpy float64 (a throwaway
+// script; the figures are its output). Repeated stamps are kept, as evo reads them. The
+// tolerance, 1e-6 relative, is float64 noise over thousands of poses with a wide margin; a wrong
+// pair, a dropped duplicate or another alignment moves the figure by far more (V1_02 with the
+// duplicates dropped: 794 pairs).
 TEST(Evaluation, EveryReferenceFormatEvaluates) {
-  struct Case { const char* gt; const char* est; AlignMethod align; AssocMethod assoc; };
+  struct Case {
+    const char* gt;
+    const char* est;
+    AlignMethod align;
+    AssocMethod assoc;
+    size_t matched;
+    double ate_rmse_m;
+  };
   const Case cases[] = {
-      {"KITTI_00_gt.txt", "KITTI_00_SPTAM.txt", AlignMethod::kSe3, AssocMethod::kNearest},
-      {"fr2_desk_groundtruth.txt", "fr2_desk_ORB.txt", AlignMethod::kSim3, AssocMethod::kNearest},
-      {"fr2_desk_groundtruth.txt", "fr2_desk_ORB.txt", AlignMethod::kSim3, AssocMethod::kInterp},
-      {"V102_groundtruth.csv", "V102.txt", AlignMethod::kSe3, AssocMethod::kNearest},
-      {"V102_groundtruth.csv", "V102.txt", AlignMethod::kSim3, AssocMethod::kInterp},
+      {"KITTI_00_gt.txt", "KITTI_00_SPTAM.txt", AlignMethod::kSe3, AssocMethod::kNearest, 4541, 3.7384879075826114},
+      {"fr2_desk_groundtruth.txt", "fr2_desk_ORB.txt", AlignMethod::kSim3, AssocMethod::kNearest, 2174,
+       0.006123163030157227},
+      {"fr2_desk_groundtruth.txt", "fr2_desk_ORB.txt", AlignMethod::kSim3, AssocMethod::kInterp, 2222,
+       0.0061313710058366125},
+      {"V102_groundtruth.csv", "V102.txt", AlignMethod::kSe3, AssocMethod::kNearest, 798, 0.09172711520685754},
+      {"V102_groundtruth.csv", "V102.txt", AlignMethod::kSim3, AssocMethod::kInterp, 797, 0.0837372686569205},
   };
   for (const auto& c : cases) {
     EvalFiles f;
     f.gt = ref(c.gt);
     f.est = ref(c.est);
-    f.keep_first_of_duplicate_stamps = true;  // both real files repeat a few stamps
     EvalOptions o;
     o.align.method = c.align;
     o.assoc.method = c.assoc;
     const EvalResult r = evaluate_files(f, o);
     SCOPED_TRACE(std::string(c.gt) + " " + to_string(c.assoc));
     expect_finite_report(r);
-    // These are decent estimates: ATE below a few percent of the path.
-    EXPECT_LT(r.ate.trans_m.rmse, 0.05 * r.endpoint.path_m);
+    EXPECT_EQ(r.assoc.size(), c.matched);
+    EXPECT_NEAR(r.ate.trans_m.rmse, c.ate_rmse_m, 1e-6 * c.ate_rmse_m);
   }
 }
 
-TEST(Evaluation, DuplicateStampsInRealFilesNeedTheOptIn) {
+// Repeated stamps are scored as evo scores them: every row kept and associated on its own,
+// counted in the JSON with one warning; --strict-stamps refuses them. evo's definition on these
+// files (the same script as above, as evo_ape -a): V1_02 798 pairs, ATE rmse 0.091727115 m;
+// fr2/desk 2174 pairs, ATE rmse 0.008118978 m with stamps as float64 seconds (evo's way) and
+// 0.0081189256 m with exact stamps (mcvo's way): one estimate stamp, 1311868226.31095, lies
+// exactly 1.65 ms from two ground-truth stamps; float64 rounding breaks the tie towards the later,
+// exact arithmetic with np.argmin's rule towards the first. The pair count is the same; the pinned
+// figure is the exact-stamp one.
+TEST(Evaluation, DuplicateStampsAreScoredAsEvo) {
+  struct Case {
+    const char* gt;
+    const char* est;
+    int dup_gt, dup_est;
+    size_t matched;
+    double ate_rmse_m;
+  };
+  const Case cases[] = {{"fr2_desk_groundtruth.txt", "fr2_desk_ORB.txt", 1, 0, 2174, 0.0081189256},
+                        {"V102_groundtruth.csv", "V102.txt", 0, 4, 798, 0.091727115}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.gt);
+    EvalFiles f;
+    f.gt = ref(c.gt);
+    f.est = ref(c.est);
+    const EvalResult r = evaluate_files(f, EvalOptions{});  // se3, nearest, 0.01 s
+    EXPECT_EQ(r.assoc.size(), c.matched);
+    EXPECT_NEAR(r.ate.trans_m.rmse, c.ate_rmse_m, 1e-9);  // the figures have 9-10 decimals
+    const auto j = to_json(r);
+    EXPECT_EQ(j["duplicate_stamps_gt"], c.dup_gt);
+    EXPECT_EQ(j["duplicate_stamps_est"], c.dup_est);
+    EXPECT_EQ(j["duplicates_dropped"], 0);
+    int dup_warnings = 0;
+    for (const auto& w : r.warnings) dup_warnings += w.find("repeat the previous row's timestamp") != std::string::npos;
+    EXPECT_EQ(dup_warnings, 1);
+    f.strict_stamps = true;
+    test::expect_input_error([&] { evaluate_files(f, EvalOptions{}); }, {c.dup_gt ? c.gt : c.est, "duplicate"});
+  }
   EvalFiles f;
   f.gt = ref("fr2_desk_groundtruth.txt");
   f.est = ref("fr2_desk_ORB.txt");
+  f.strict_stamps = true;
   test::expect_input_error([&] { evaluate_files(f, EvalOptions{}); },
                            {"fr2_desk_groundtruth.txt", "10863", "duplicate"});
 }
@@ -123,7 +175,7 @@ TEST(Evaluation, DatasetDirectoryAndFramesJoin) {
   EXPECT_EQ(r.gt_format, "euroc");
   EXPECT_EQ(r.assoc.size(), 30u);
   EXPECT_EQ(r.tracking.source, "frames.csv");
-  EXPECT_NEAR(r.tracking.success_rate, 28.0 / 30.0, 1e-12);
+  EXPECT_NEAR(r.tracking.success_rate, 29.0 / 30.0, 1e-12);  // the first (initialising) frame has a pose
   EXPECT_EQ(r.tracking.lost_intervals_ns.size(), 1u);
   EXPECT_NEAR(r.ate.trans_m.max, 0.29, 1e-9);
   ASSERT_TRUE(r.per_frame.has("num_observations"));
@@ -153,16 +205,35 @@ TEST(Evaluation, TableThatIsADirectoryOrMissingIsNamed) {
   test::expect_input_error([&] { Table::read_csv((dir.path() / "none.csv").string()); }, {"none.csv", "not found"});
 }
 
-TEST(Evaluation, StraightPathWarnsThatRotationIsUndetermined) {
+// A straight path: the alignment is degenerate, takes the roll from the orientations and says so
+// in the summary, the JSON ("alignment": {"degenerate": true, ...}) and the Markdown table; asked
+// to keep Umeyama's roll it reports no rotation error at all.
+TEST(Evaluation, StraightPathReportsTheDegenerateAlignment) {
   Trajectory gt, est;
   for (int i = 0; i < 50; ++i) {
     gt.push_back({i * 100'000'000LL, SE3(Quat::Identity(), Vec3(i, 0, 0))});
     est.push_back({i * 100'000'000LL, SE3(Quat::Identity(), Vec3(1.01 * i, 0, 0))});
   }
-  const EvalResult r = evaluate(gt, est, EvalOptions{});
+  EvalResult r = evaluate(gt, est, EvalOptions{});
   EXPECT_TRUE(r.alignment.near_rank_one);
-  EXPECT_TRUE(to_json(r)["align_near_rank_one"].get<bool>());
+  auto j = to_json(r);
+  EXPECT_TRUE(j["align_near_rank_one"].get<bool>());
+  EXPECT_TRUE(j["align_degenerate"].get<bool>());
+  EXPECT_TRUE(j["alignment"]["degenerate"].get<bool>());
+  EXPECT_EQ(j["alignment"]["roll_source"], "orientation");
+  EXPECT_EQ(j["alignment"]["method"], "se3");
+  EXPECT_NEAR(j["ate_rot_rmse_deg"].get<double>(), 0.0, 1e-9);
   EXPECT_NE(summary_text(r).find("warning: positions nearly collinear"), std::string::npos);
+  EXPECT_NE(summary_text(r).find("taken from the orientations"), std::string::npos);
+  EXPECT_NE(markdown_table({{"run", j}}).find("se3 (degenerate)"), std::string::npos);
+  EvalOptions evo_like;
+  evo_like.align.degenerate_roll = DegenerateRoll::kPositions;
+  r = evaluate(gt, est, evo_like);
+  j = to_json(r);
+  EXPECT_FALSE(j["alignment"]["rotation_determined"].get<bool>());
+  EXPECT_TRUE(j["ate_rot_rmse_deg"].is_null());
+  EXPECT_NE(summary_text(r).find("ATE rot [deg]:   n/a"), std::string::npos);
+  EXPECT_EQ(r.per_frame.cell(3, r.per_frame.col("rot_err_deg")), "");
 }
 
 Trajectory circle(int n, double wobble = 0) {

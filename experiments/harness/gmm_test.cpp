@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "core/test_support.hpp"
@@ -51,6 +53,10 @@ MatrixXd sample(const Truth& t, int n, uint64_t seed, std::vector<int>* labels =
 }
 
 const std::vector<std::string> kCols = {"num_observations", "pos_err_m", "rot_err_deg"};
+// |held-out mean log-likelihood - the true density's| in StudyIsDeterministicAndReportsAllKeys:
+// measured 0.038 nats (held-out -3.3491, true -3.3107; the training rows score -3.2017, 0.11
+// above the truth: scoring the training set against itself flatters the model), 2x margin.
+constexpr double kHeldOutTolerance = 0.08;
 
 TEST(Gmm, EmRecoversSampledThreeComponentMixture) {
   const Truth t = three_components();
@@ -170,15 +176,39 @@ TEST(Gmm, StudyIsDeterministicAndReportsAllKeys) {
     t.add_row({std::to_string(i), std::to_string(X(i, 0)), std::to_string(X(i, 1)), std::to_string(X(i, 2)),
                std::to_string(0.5 * X(i, 0))}, i + 2);
   }
+  // Held-out rows: another sample of the same mixture.
+  const MatrixXd Y = sample(tr, 400, 6);
+  Table held({"t_ns", "num_observations", "pos_err_m", "rot_err_deg"});
+  for (int i = 0; i < Y.rows(); ++i)
+    held.add_row({std::to_string(i), std::to_string(Y(i, 0)), std::to_string(Y(i, 1)), std::to_string(Y(i, 2))}, i + 2);
   GmmOptions o;
-  const GmmStudy a = run_gmm_study(t, kCols, o, &t);
-  const GmmStudy b = run_gmm_study(t, kCols, o, &t);
+  const GmmStudy a = run_gmm_study(t, kCols, o, &held);
+  const GmmStudy b = run_gmm_study(t, kCols, o, &held);
   EXPECT_EQ(a.json.dump(), b.json.dump());
   for (const char* key : {"weights", "means", "covariances", "train_mean_loglik", "test_mean_loglik", "bic",
-                          "correlations", "bic_by_k", "outlier_threshold"}) {
+                          "correlations", "bic_by_k", "outlier_threshold", "test_outliers"}) {
     EXPECT_TRUE(a.json.contains(key)) << key;
   }
-  EXPECT_NEAR(a.json["test_mean_loglik"].get<double>(), a.json["train_mean_loglik"].get<double>(), 1e-9);
+  // The fitted model scores held-out data as well as the true density does, up to the fit's
+  // excess risk (about p / 2n = 29 / 800 = 0.036 nats for this K = 3, d = 3 model and n = 400)
+  // and the held-out sample's noise. The true mean log density of the held-out rows:
+  double true_ll = 0;
+  for (int i = 0; i < Y.rows(); ++i) {
+    double p = 0;
+    for (size_t k = 0; k < tr.w.size(); ++k) {
+      const Eigen::LLT<MatrixXd> llt(tr.cov[k]);
+      const VectorXd z = llt.matrixL().solve((Y.row(i).transpose() - tr.mu[k]).eval());
+      const double logdet = 2 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
+      p += tr.w[k] * std::exp(-0.5 * z.squaredNorm() - 0.5 * logdet - 1.5 * std::log(2 * M_PI));
+    }
+    true_ll += std::log(p);
+  }
+  true_ll /= double(Y.rows());
+  const double test_ll = a.json["test_mean_loglik"].get<double>();
+  std::printf("GMM held-out mean log-likelihood %.4f, true density %.4f, train %.4f\n", test_ll, true_ll,
+              a.json["train_mean_loglik"].get<double>());
+  EXPECT_NEAR(test_ll, true_ll, kHeldOutTolerance);
+  EXPECT_NE(test_ll, a.json["train_mean_loglik"].get<double>());  // it did score other rows
   // More observations <-> smaller error in this mixture.
   EXPECT_LT(a.json["correlations"]["num_observations"]["pos_err_m"]["spearman"].get<double>(), -0.5);
   EXPECT_NEAR(a.json["correlations"]["inliers"]["pos_err_m"]["pearson"].get<double>(),

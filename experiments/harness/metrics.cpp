@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "core/error.hpp"
+#include "core/tracking_contract.hpp"
 
 namespace mcvo::harness {
 namespace {
@@ -252,41 +253,66 @@ size_t frames_time_column(const Table& frames) {
 }
 
 TrackingStats tracking_from_frames(const Table& frames) {
+  using namespace mcvo::tracking;
   TrackingStats s;
   s.source = "frames.csv";
   const size_t tc = frames_time_column(frames);
-  const bool has_q = frames.has("quality"), has_stage = frames.has("stage");
+  const bool has_q = frames.has("quality"), has_stage = frames.has("stage"), has_seg = frames.has("segment");
   const size_t qc = has_q ? frames.col("quality") : 0, sc = has_stage ? frames.col("stage") : 0;
+  const size_t gc = has_seg ? frames.col("segment") : 0;
   s.frames = frames.rows();
-  bool tracked_before = false, in_lost = false, in_reloc = false;
-  std::string prev_stage;
+  bool prev_pose = false;
   int64_t lost_start = 0, lost_last = 0;
+  size_t bad_starts = 0, bad_continuations = 0, bad_segment_ids = 0;
+  long last_segment_id = -1;
   for (size_t r = 0; r < frames.rows(); ++r) {
     const auto tv = frames.number(r, tc);
     if (!tv) throw InputError(frames.file(), frames.line(r), frames.columns()[tc], "a timestamp");
     const int64_t t = static_cast<int64_t>(std::llround(*tv));
-    const std::string q = has_q ? frames.cell(r, qc) : "good";
-    const std::string st = has_stage ? frames.cell(r, sc) : "tracking";
-    if (has_q && q != "good" && q != "bad" && q != "lost") {
+    const std::string q = has_q ? frames.cell(r, qc) : std::string(kQualityGood);
+    const std::string st = has_stage ? frames.cell(r, sc) : "";
+    if (has_q && !is_quality(q)) {
       throw InputError(frames.file(), frames.line(r), "quality", "good|bad|lost, got '" + q + "'");
     }
-    if (has_stage && st != "initialising" && st != "tracking" && st != "relocalising") {
+    if (has_stage && !is_stage(st)) {
       throw InputError(frames.file(), frames.line(r), "stage",
                        "initialising|tracking|relocalising, got '" + st + "'");
     }
-    const bool lost = q == "lost";
-    if (!lost && st != "initialising") ++s.valid;
-    if (st == "initialising" && prev_stage != "initialising" && tracked_before) ++s.resets;
-    if (st == "relocalising" && !in_reloc) ++s.relocalisations;
-    in_reloc = st == "relocalising";
-    if (st == "tracking") tracked_before = true;
-    if (lost && !in_lost) lost_start = t;
-    if (lost) lost_last = t;
-    if (!lost && in_lost) s.lost_intervals_ns.emplace_back(lost_start, lost_last);
-    in_lost = lost;
-    prev_stage = st;
+    const bool pose = q != kQualityLost;
+    if (pose) {
+      ++s.valid;
+      if (!prev_pose) {
+        ++s.segments;
+        if (st == kStageRelocalising) ++s.relocalisations;
+        if (has_stage && !starts_segment(st)) ++bad_starts;
+        if (has_seg) {
+          // The VO numbers its segments 0, 1, 2, ...: a new run of poses must carry a new number.
+          const auto id = frames.number(r, gc);
+          if (!id || static_cast<long>(*id) <= last_segment_id) ++bad_segment_ids;
+          if (id) last_segment_id = static_cast<long>(*id);
+        }
+      } else if (has_stage && st != kStageTracking) {
+        ++bad_continuations;
+      }
+    } else {
+      ++s.lost;
+      if (prev_pose) ++s.resets;
+      if (prev_pose || r == 0) lost_start = t;  // a run of lost frames begins
+      lost_last = t;
+    }
+    if (pose && r > 0 && !prev_pose) s.lost_intervals_ns.emplace_back(lost_start, lost_last);
+    prev_pose = pose;
   }
-  if (in_lost) s.lost_intervals_ns.emplace_back(lost_start, lost_last);
+  if (!prev_pose && s.frames > 0) s.lost_intervals_ns.emplace_back(lost_start, lost_last);
+  if (bad_starts > 0)
+    s.warnings.push_back(std::to_string(bad_starts) + " segment(s) start in a stage other than initialising or "
+                         "relocalising (frames.csv breaks the stage contract)");
+  if (bad_continuations > 0)
+    s.warnings.push_back(std::to_string(bad_continuations) + " frame(s) continue a segment in a stage other than "
+                         "tracking (frames.csv breaks the stage contract)");
+  if (bad_segment_ids > 0)
+    s.warnings.push_back(std::to_string(bad_segment_ids) + " run(s) of posed frames do not start a new `segment` "
+                         "number (frames.csv breaks the segment contract)");
   s.success_rate = s.frames ? double(s.valid) / double(s.frames) : 0.0;
   return s;
 }

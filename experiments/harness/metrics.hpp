@@ -78,17 +78,22 @@ struct EndpointDrift {
 };
 EndpointDrift compute_endpoint_drift(const std::vector<SE3>& T_world_gt, const std::vector<SE3>& T_world_est);
 
-// Tracking success, resets and lost intervals.
+// Tracking success, segments, resets and lost intervals, by the contract of
+// core/tracking_contract.hpp (docs/harness.md, "Tracking: stages, segments, resets").
 struct TrackingStats {
   std::string source;        // "frames.csv" or "counts"
   size_t frames = 0;         // frames considered
-  size_t valid = 0;          // frames with a valid pose
+  size_t valid = 0;          // frames with a pose (quality good or bad, any stage)
+  size_t lost = 0;           // frames without a pose (quality lost, any stage)
   double success_rate = 0;   // valid / frames
-  int resets = 0;            // re-initialisations after having tracked
-  int relocalisations = 0;   // entries into stage relocalising
+  int segments = 0;          // maximal runs of frames with a pose
+  int resets = 0;            // lost frames right after a frame with a pose
+  int relocalisations = 0;   // segments that start in stage relocalising
   std::vector<std::pair<int64_t, int64_t>> lost_intervals_ns;  // [first, last] lost frame stamps
+  std::vector<std::string> warnings;  // frames that break the contract (e.g. a segment starting in tracking)
 };
-// frames.csv: valid = quality != lost and stage != initialising (no pose yet).
+// frames.csv: quality (good|bad|lost) decides the pose; stage (initialising|tracking|relocalising)
+// is checked against the segments. Without a quality column every row has a pose.
 TrackingStats tracking_from_frames(const Table& frames);
 // Without frames.csv: expected frames = gt time span / median estimate period + 1.
 TrackingStats tracking_from_counts(const std::vector<int64_t>& gt_t_ns, const std::vector<int64_t>& est_t_ns,

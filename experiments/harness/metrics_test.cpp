@@ -129,17 +129,24 @@ TEST(Metrics, EndpointDrift) {
   EXPECT_NEAR(d.pct, 1.0, 1e-12);
 }
 
-TEST(Metrics, TrackingFromFramesCountsResetsAndLostIntervals) {
+// The contract of core/tracking_contract.hpp: a frame has a pose unless lost (the first frame,
+// a keyframe with a pose in stage initialising, counts as tracked); a segment is a run of posed
+// frames; a reset is a lost frame right after a posed one.
+TEST(Metrics, TrackingFromFramesCountsSegmentsResetsAndLostIntervals) {
   Table t({"timestamp_ns", "quality", "stage", "num_observations"});
   const char* q[] = {"good", "good", "good", "bad", "lost", "lost", "good", "good", "lost", "good"};
-  const char* s[] = {"initialising", "tracking", "tracking", "tracking", "relocalising",
-                     "relocalising", "initialising", "tracking", "tracking", "tracking"};
+  const char* s[] = {"initialising", "tracking", "tracking", "tracking", "tracking",
+                     "relocalising", "relocalising", "tracking", "tracking", "relocalising"};
   for (int i = 0; i < 10; ++i) t.add_row({std::to_string(i * 100), q[i], s[i], "5"}, i + 2);
   const TrackingStats st = tracking_from_frames(t);
   EXPECT_EQ(st.frames, 10u);
-  EXPECT_EQ(st.valid, 5u);  // not lost and not initialising: frames 1, 2, 3, 7, 9
-  EXPECT_EQ(st.resets, 1);
-  EXPECT_EQ(st.relocalisations, 1);
+  EXPECT_EQ(st.valid, 7u);  // frames 0, 1, 2, 3, 6, 7, 9
+  EXPECT_EQ(st.lost, 3u);
+  EXPECT_DOUBLE_EQ(st.success_rate, 0.7);
+  EXPECT_EQ(st.segments, 3);  // 0-3, 6-7, 9
+  EXPECT_EQ(st.resets, 2);    // at frames 4 and 8
+  EXPECT_EQ(st.relocalisations, 2);
+  EXPECT_TRUE(st.warnings.empty());
   ASSERT_EQ(st.lost_intervals_ns.size(), 2u);
   EXPECT_EQ(st.lost_intervals_ns[0].first, 400);
   EXPECT_EQ(st.lost_intervals_ns[0].second, 500);
@@ -148,6 +155,38 @@ TEST(Metrics, TrackingFromFramesCountsResetsAndLostIntervals) {
   Table bad({"timestamp_ns", "quality"});
   bad.add_row({"0", "great"}, 2);
   test::expect_input_error([&] { tracking_from_frames(bad); }, {"quality", "great"});
+}
+
+// Every frame tracked: success is exactly 1 (it used to top out at (N-1)/N).
+TEST(Metrics, TrackingAllFramesTrackedIsFullSuccess) {
+  Table t({"timestamp_ns", "quality", "stage"});
+  t.add_row({"0", "good", "initialising"}, 2);
+  for (int i = 1; i < 5; ++i) t.add_row({std::to_string(i), "good", "tracking"}, i + 2);
+  const TrackingStats st = tracking_from_frames(t);
+  EXPECT_EQ(st.valid, 5u);
+  EXPECT_DOUBLE_EQ(st.success_rate, 1.0);
+  EXPECT_EQ(st.segments, 1);
+  EXPECT_EQ(st.resets, 0);
+}
+
+// Lost frames before the first pose (initialisation failed) are lost but no reset; a segment
+// that starts in stage tracking breaks the contract and is reported.
+TEST(Metrics, TrackingFailedStartIsNoResetAndContractBreaksWarn) {
+  Table t({"timestamp_ns", "quality", "stage", "segment"});
+  t.add_row({"0", "lost", "initialising", "-1"}, 2);
+  t.add_row({"1", "good", "initialising", "0"}, 3);
+  t.add_row({"2", "lost", "tracking", "0"}, 4);
+  t.add_row({"3", "good", "tracking", "0"}, 5);  // a new run of poses in stage tracking, old segment id
+  const TrackingStats st = tracking_from_frames(t);
+  EXPECT_EQ(st.lost, 2u);
+  EXPECT_EQ(st.resets, 1);
+  EXPECT_EQ(st.segments, 2);
+  EXPECT_EQ(st.relocalisations, 0);
+  ASSERT_EQ(st.warnings.size(), 2u);
+  EXPECT_NE(st.warnings[0].find("stage contract"), std::string::npos);
+  EXPECT_NE(st.warnings[1].find("segment contract"), std::string::npos);
+  ASSERT_EQ(st.lost_intervals_ns.size(), 2u);
+  EXPECT_EQ(st.lost_intervals_ns[0], std::make_pair(int64_t{0}, int64_t{0}));
 }
 
 TEST(Metrics, TrackingFromCounts) {
