@@ -32,6 +32,27 @@ find_package(Ceres REQUIRED)
 enable_testing()
 include(GoogleTest)
 
+# Build identity (core/build_info.hpp): the git state of the source tree is captured at every BUILD,
+# not at configure time, into a generated source that is rewritten only when it changes (a new
+# commit, other uncommitted edits): an unchanged tree rebuilds nothing. Build type, compiler and
+# flags are configure-time facts, passed to core/build_info.cpp as definitions.
+find_package(Git QUIET)
+set(MCVO_BUILD_IDENTITY_SOURCE ${PROJECT_BINARY_DIR}/generated/build_identity.cpp)
+set(MCVO_BUILD_IDENTITY_COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DOUT=${MCVO_BUILD_IDENTITY_SOURCE} -DGIT=${GIT_EXECUTABLE} -P ${PROJECT_SOURCE_DIR}/cmake/build_identity.cmake)
+execute_process(COMMAND ${MCVO_BUILD_IDENTITY_COMMAND})  # so that the file exists before the first build
+add_custom_target(mcvo_build_identity COMMAND ${MCVO_BUILD_IDENTITY_COMMAND}
+                  BYPRODUCTS ${MCVO_BUILD_IDENTITY_SOURCE} VERBATIM)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _mcvo_build_type_upper)
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_mcvo_build_type_upper}}" MCVO_BUILD_CXX_FLAGS)
+set(MCVO_BUILD_DEFINITIONS
+    MCVO_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+    MCVO_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+    MCVO_CXX_FLAGS="${MCVO_BUILD_CXX_FLAGS}")
+if(MCVO_NATIVE)
+  list(APPEND MCVO_BUILD_DEFINITIONS MCVO_NATIVE_BUILD=1)
+endif()
+
 # mcvo_add_test(target PREFIX module. SOURCES ... LIBS ...) : one gtest executable, one ctest name per TEST().
 function(mcvo_add_test target)
   cmake_parse_arguments(ARG "" "PREFIX" "SOURCES;LIBS" ${ARGN})

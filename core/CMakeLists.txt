@@ -1,4 +1,5 @@
-set(MCVO_CORE_SOURCES se3.cpp camera.cpp rig.cpp error.cpp config.cpp fs.cpp cpu.cpp)
+set(MCVO_CORE_SOURCES se3.cpp camera.cpp rig.cpp error.cpp config.cpp fs.cpp cpu.cpp
+  build_info.cpp ${MCVO_BUILD_IDENTITY_SOURCE})
 set(MCVO_CORE_TESTS se3_test.cpp camera_test.cpp rig_test.cpp config_test.cpp fs_test.cpp)
 # trajectory_io is written by the harness work; included once it exists.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/trajectory_io.cpp)
@@ -10,6 +11,9 @@ endif()
 
 add_library(mcvo_core ${MCVO_CORE_SOURCES})
 add_library(mcvo::core ALIAS mcvo_core)
+# The git state is captured at every build (top-level CMakeLists.txt, cmake/build_identity.cmake).
+add_dependencies(mcvo_core mcvo_build_identity)
+set_source_files_properties(build_info.cpp PROPERTIES COMPILE_DEFINITIONS "${MCVO_BUILD_DEFINITIONS}")
 target_include_directories(mcvo_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mcvo_core PUBLIC Eigen3::Eigen yaml-cpp mcvo_arch PRIVATE mcvo_warnings)
 

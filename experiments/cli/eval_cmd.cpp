@@ -8,6 +8,7 @@
 #include <optional>
 #include <sstream>
 
+#include "core/build_info_json.hpp"
 #include "core/error.hpp"
 #include "core/fs.hpp"
 #include "experiments/cli/commands.hpp"
@@ -149,7 +150,8 @@ void run_eval(const EvalArgs& a) {
   std::cout << summary_text(r, false);
   // Warnings (no RPE pair, frames.csv from another run, ...) on stderr, where they are seen.
   for (const std::string& w : r.warnings) std::cerr << "mcvo: warning: " << w << "\n";
-  const nlohmann::json j = to_json(r);
+  nlohmann::json j = to_json(r);
+  j["binary"] = build_info_json();  // the binary that scored it (core/build_info.hpp)
   if (!a.json.empty()) {
     make_parent(a.json);
     write_file_atomic(a.json, j.dump(2) + "\n");

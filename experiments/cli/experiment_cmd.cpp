@@ -111,10 +111,13 @@ void register_experiment_commands(CLI::App& app, CLI::App& bench) {
       "demo",
       "Render the default scenario (4-camera rig, urban loop) by day, NIR and unlit; run the VO on the full rig "
       "and on the front stereo pair; score; write a Markdown + HTML report with plots and sample frames. "
-      "Defaults 320x240, 6 s per lighting: about 6-8 min on 2 cores; --quick (3 s) about 3 min.");
+      "Defaults 320x240, 6 s per lighting and 5 seeds (tables give a 95 % interval over them); --quick: 3 s, "
+      "one seed. The report states how long its invocation took.");
   demo->add_option("--out", *da_out, "Report folder (the committed copy: --out results/demo)")->capture_default_str();
   demo->add_option("--work", *da_work, "Folder for datasets and runs (default: <mcvo dir>/work/demo)");
-  demo->add_flag("--quick", da->quick, "Shorter sequences (3 s), a smoke test");
+  demo->add_flag("--quick", da->quick, "Shorter sequences (3 s) and one seed, a smoke test");
+  demo->add_option("--seeds", da->seeds, "Seeds 1..N per lighting (default 5; 1 with --quick)")
+      ->check(CLI::Range(1, 100));
   demo->add_option("--jobs,-j", da->jobs, "Jobs running at once")->capture_default_str()->check(CLI::Range(1, 256));
   demo->add_option("--set", da->set, "Extra scenario override key=value for every dataset");
   demo->add_option("--mcvo", *da_mcvo, "Executable for every step (default: this mcvo)");
@@ -129,7 +132,8 @@ void register_experiment_commands(CLI::App& app, CLI::App& bench) {
     ro.mcvo = *da_mcvo;
     ro.force = *da_force;
     ro.progress = &std::cerr;
-    ro.command_line = std::string("mcvo demo") + (da->quick ? " --quick" : "") + " --out " + da->out.string();
+    ro.command_line = std::string("mcvo demo") + (da->quick ? " --quick" : "") +
+                      (da->seeds > 0 ? " --seeds " + std::to_string(da->seeds) : "") + " --out " + da->out.string();
     const int failed = runner::run_demo(*da, ro);
     std::cerr << "demo: open " << (da->out / "index.html").string() << std::endl;
     exit_if_failed(failed, "demo");

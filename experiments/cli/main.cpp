@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "core/build_info_json.hpp"
+#include "core/cpu.hpp"
 #include "core/error.hpp"
 #include "core/fs.hpp"
 #include "experiments/cli/commands.hpp"
@@ -27,6 +29,16 @@ std::string unknown_subcommand(CLI::App& app, int argc, char** argv) {
   return "";
 }
 
+// What `mcvo --version` and `mcvo version` print: the identity every result records.
+std::string version_text() {
+  const mcvo::BuildInfo& b = mcvo::build_info();
+  return "mcvo " + b.source() + "\n" + "commit " + b.commit_full + (b.dirty ? " with uncommitted changes" : "") +
+         "\n" + "build " + b.build_type + ", " + b.compiler + ", flags '" + b.cxx_flags + "', baseline ISA " +
+         b.baseline_isa + (b.native ? " (-march=native)" : "") + ", assertions " + (b.assertions ? "on" : "off") +
+         "\n" + "id " + b.id() + "\n" + "cpu " + mcvo::cpu_model_name() +
+         " (the renderer picks its Embree kernels and shading dispatch per run: render.json)";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -38,6 +50,14 @@ int main(int argc, char** argv) {
       "data) and scores the estimates against ground truth."};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Print help for every subcommand");
+  app.set_version_flag("--version", version_text, "Print the binary's identity (commit, dirty flag, build) and exit");
+  CLI::App* version = app.add_subcommand("version", "Print the binary's identity (what every result records)");
+  static bool version_json = false;
+  version->add_flag("--json", version_json, "As the JSON object results carry under \"binary\"");
+  version->callback([] {
+    if (version_json) std::cout << mcvo::build_info_json().dump(2) << "\n";
+    else std::cout << version_text() << "\n";
+  });
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks (renderer, tracker, end-to-end)");
   bench->require_subcommand(1);
 

@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/build_info_json.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/fs.hpp"
@@ -123,7 +124,8 @@ void run_render(const RenderArgs& a) {
                                       {"shading_isa", isa.shading},
                                       {"shading_isa_source", isa.shading_source},
                                       {"cpu_best_isa", renderer::cpu_best_isa()},
-                                      {"cpu", cpu_model_name()}};
+                                      {"cpu", cpu_model_name()},
+                                      {"binary", build_info_json()}};
   write_file_atomic(writer.staging_path() / "render.json", render_info.dump(2) + "\n");
   const Trajectory mocap = simulate_mocap(stream.trajectory(), sc.mocap, sc.duration_ns(), sc.seed);
   mark_output(writer.staging_path(), "render");
@@ -277,7 +279,8 @@ void run_bench(const BenchArgs& a) {
                 sc.file.c_str(), sc.rig.size(), sc.rig.cameras[0].camera.width(), sc.rig.cameras[0].camera.height(),
                 a.threads > 0 ? a.threads : static_cast<int>(hw), hw);
   rep << buf;
-  rep << "CPU " << cpu_model_name() << "; " << stream.renderer().isa().summary() << "\n\n";
+  rep << "Binary " << build_info().id() << " (`mcvo --version`). CPU " << cpu_model_name() << "; "
+      << stream.renderer().isa().summary() << "\n\n";
   rep << "| figure | value |\n|---|---|\n";
   auto row = [&](const char* name, const char* fmt, double v) {
     char val[100];

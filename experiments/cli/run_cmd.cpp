@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/build_info_json.hpp"
 #include "core/error.hpp"
 #include "core/fs.hpp"
 #include "core/trajectory_io.hpp"
@@ -228,6 +229,7 @@ void run_vo(const RunArgs& a) {
   j["wall_s"] = wall;
   j["realtime_factor"] = wall > 0 ? duration / wall : 0.0;
   j["peak_rss_mib"] = vo::peak_rss_mib();
+  j["binary"] = build_info_json();  // the binary that ran (core/build_info.hpp)
   j["simd"] = {{"vo_compiled_isa", renderer::compiled_baseline_isa()},
                {"cpu_best_isa", renderer::cpu_best_isa()},
                {"cpu", cpu_model_name()}};

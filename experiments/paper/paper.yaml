@@ -10,7 +10,9 @@ set:
   - rig.width=320
   - rig.height=240
   - trajectory.preset=loop
-  - seed=1
+# Five seeds per scenario (another city, other noise): every table gives the mean and a 95 %
+# Student-t interval over them.
+seed: [1, 2, 3, 4, 5]
 scenarios:
   - name: day-slow
     set: [lighting=day, trajectory.speed_mps=5, duration_s=20]
@@ -31,3 +33,14 @@ plot:
   x: scenario
   group: camera_set
   metrics: [success_rate, kitti_t_err_pct, kitti_r_err_deg_per_m, ate_trans_rmse_m, realtime_factor]
+report:
+  description:
+    - >-
+      The paper-style comparison after Liu et al., IROS 2018: five scenarios (day-slow 5 m/s,
+      day-fast-long 15 m/s, nir 10 m/s, nir-fast 15 m/s, unlit 10 m/s; the sweep file's scenarios), 20 s per dataset (40 s for day-fast-long).
+      Each dataset: surround-5x2 rig (10 cameras, 320x240), five seeds; the VO on the front stereo
+      pair (cameras 0, 1) and on all ten cameras of the same images. The paper's finding to check:
+      the full rig drifts less than one stereo pair, most of all at night. The comparison below
+      gives, per scenario, how many times the pair's error is the rig's and whether the 95 %
+      intervals separate.
+  compare: {column: camera_set, baseline: stereo}

@@ -1,6 +1,8 @@
 #!/usr/bin/python3
 """Plots of a sweep's aggregate.csv: one PNG per metric, one line (numeric x) or one bar colour
-(categorical x) per value of the group column. Called by `mcvo sweep`; runnable by hand:
+(categorical x) per value of the group column, with error bars of the 95 % Student-t interval over
+the group's runs where aggregate.csv has one (<metric>_ci95; none for a single run, which the
+legend says as "n=1"). Called by `mcvo sweep`; runnable by hand:
 
   /usr/bin/python3 experiments/report/plot_sweep.py --csv results/cameras/aggregate.csv \
       --x num_cameras --group lighting --metrics success_rate,endpoint_drift_pct --out /tmp/plots
@@ -36,6 +38,10 @@ def number(s):
         return v if math.isfinite(v) else None
     except (TypeError, ValueError):
         return None
+
+
+def nan_if_none(v):
+    return math.nan if v is None else v
 
 
 def main():
@@ -75,16 +81,33 @@ def main():
             continue
         fig, ax = plt.subplots(figsize=(6, 3.6), dpi=100)
         width = 0.8 / max(1, len(groups))
+        ci_col, n_col = metric + "_ci95", metric + "_n"
+        has_ci = ci_col in rows[0]
+        max_n = 0
         for gi, g in enumerate(groups):
             pts = {r[a.x]: number(r[metric]) for r in rows if r[a.group] == g}
+            # Half-widths; NaN where there is none (n = 1), which draws no bar rather than a false one.
+            err = {r[a.x]: nan_if_none(number(r.get(ci_col))) for r in rows if r[a.group] == g}
+            for r in rows:
+                if r[a.group] == g and n_col in r:
+                    max_n = max(max_n, int(number(r[n_col]) or 0))
+            label = g or "(scenario)"
             if numeric_x:
-                px = [number(x) for x in xs if pts.get(x) is not None]
-                py = [pts[x] for x in xs if pts.get(x) is not None]
-                ax.plot(px, py, marker="o", label=g or "(scenario)")
+                keep = [x for x in xs if pts.get(x) is not None]
+                px = [number(x) for x in keep]
+                py = [pts[x] for x in keep]
+                if has_ci:
+                    ax.errorbar(px, py, yerr=[err[x] for x in keep], marker="o", capsize=3, label=label)
+                else:
+                    ax.plot(px, py, marker="o", label=label)
             else:
                 px = [i + (gi - (len(groups) - 1) / 2) * width for i, x in enumerate(xs)]
                 py = [pts.get(x) if pts.get(x) is not None else 0.0 for x in xs]
-                ax.bar(px, py, width=width, label=g or "(scenario)")
+                ye = [err.get(x, math.nan) if pts.get(x) is not None else math.nan for x in xs]
+                if has_ci:
+                    ax.bar(px, py, width=width, yerr=ye, capsize=3, label=label)
+                else:
+                    ax.bar(px, py, width=width, label=label)
         if numeric_x:
             ax.set_xticks([number(x) for x in xs])
         else:
@@ -95,7 +118,10 @@ def main():
         ax.set_xlabel(LABELS.get(a.x, a.x))
         ax.set_ylabel(LABELS.get(metric, metric))
         ax.grid(True, alpha=0.3)
-        ax.legend(title=a.group, fontsize=8)
+        note = ""
+        if has_ci:
+            note = ", bars: 95 % t-interval" if max_n >= 2 else ", n=1: no interval"
+        ax.legend(title=a.group + note, fontsize=8, title_fontsize=8)
         if a.title:
             ax.set_title(a.title, fontsize=10)
         fig.tight_layout()

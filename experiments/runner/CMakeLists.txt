@@ -1,7 +1,7 @@
 # mcvo::runner: experiment orchestration (job queue over child processes, sweeps, summaries,
 # reports) behind `mcvo demo`, `mcvo sweep`, `mcvo bench e2e`.
 add_library(mcvo_runner
-  process.cpp job_queue.cpp sweep.cpp summary.cpp report.cpp experiments.cpp)
+  process.cpp job_queue.cpp sweep.cpp summary.cpp report.cpp experiments.cpp stats.cpp)
 add_library(mcvo::runner ALIAS mcvo_runner)
 target_include_directories(mcvo_runner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mcvo_runner
@@ -13,5 +13,16 @@ target_compile_definitions(mcvo_runner
   INTERFACE MCVO_HAVE_RUNNER=1)
 
 mcvo_add_test(mcvo_runner_tests PREFIX experiments.
-  SOURCES job_queue_test.cpp sweep_test.cpp summary_test.cpp report_test.cpp
+  SOURCES job_queue_test.cpp sweep_test.cpp summary_test.cpp report_test.cpp stats_test.cpp
   LIBS mcvo::runner nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs)
+
+# Provenance (core/build_info.hpp): every result names the binary that made it.
+add_test(NAME experiments.provenance.EveryResultNamesTheBinary
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/testdata/provenance_binary_test.sh)
+add_test(NAME experiments.provenance.BuildIdentityTracksCommitAndEdits
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/testdata/provenance_dirty_test.sh)
+add_test(NAME experiments.provenance.DemoLeavesAFreshCloneClean
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/testdata/demo_clean_clone_test.sh)
+set_tests_properties(experiments.provenance.EveryResultNamesTheBinary experiments.provenance.BuildIdentityTracksCommitAndEdits
+                     experiments.provenance.DemoLeavesAFreshCloneClean
+  PROPERTIES ENVIRONMENT "MCVO=$<TARGET_FILE:mcvo>;SRC=${PROJECT_SOURCE_DIR};CMAKE=${CMAKE_COMMAND}" TIMEOUT 300)

@@ -8,16 +8,23 @@
 #include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <set>
+#include <tuple>
 #include <ostream>
 #include <sstream>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
+#include "core/build_info_json.hpp"
 #include "core/error.hpp"
 #include "core/cpu.hpp"
 #include "core/fs.hpp"
 #include "experiments/runner/process.hpp"
+#include "experiments/runner/stats.hpp"
 
 #ifndef MCVO_SOURCE_DIR
 #define MCVO_SOURCE_DIR "."
@@ -110,6 +117,14 @@ SweepResult execute_sweep(const SweepSpec& spec, const SweepRunOptions& options)
   ro.jobs = options.jobs;
   ro.retry_failed = options.retry_failed;
   ro.progress = options.progress;
+  // Jobs are reused only when the binary that made them is the one that would run them now.
+  std::tie(res.binary_id, res.binary_json) = executable_identity(res.layout.mcvo);
+  ro.binary_id = res.binary_id;
+  ro.binary_json = res.binary_json;
+  if (options.progress) {
+    *options.progress << "sweep " << spec.name << ": binary " << (res.binary_id.empty() ? "unknown" : res.binary_id)
+                      << std::endl;
+  }
   res.outcomes = run_jobs(jobs, ro);
   for (const auto& o : res.outcomes) res.failed_jobs += o.status == "ok" ? 0 : 1;
   res.rows = collect_rows(spec, grid, res.layout);
@@ -145,17 +160,158 @@ Table report_table(const SweepSpec& spec, const Table& aggregate) {
     cols.push_back("eval");
     labels.push_back("eval");
   }
-  cols.insert(cols.end(), {"n_runs", "n_failed", "success_rate", "kitti_t_err_pct", "kitti_r_err_deg_per_m",
-                           "ate_trans_rmse_m", "endpoint_drift_pct", "resets", "realtime_factor"});
-  labels.insert(labels.end(), {"runs", "failed", "success", "t_err %", "r_err deg/m", "ATE m", "drift %",
+  cols.insert(cols.end(), {"n_runs", "n_seeds", "n_failed", "success_rate", "kitti_t_err_pct",
+                           "kitti_r_err_deg_per_m", "ate_trans_rmse_m", "endpoint_drift_pct", "resets",
+                           "realtime_factor"});
+  labels.insert(labels.end(), {"runs", "seeds", "failed", "success", "t_err %", "r_err deg/m", "ATE m", "drift %",
                                "resets", "RTF"});
-  return select_columns(aggregate, cols, labels);
+  // Runs whose alignment the harness flagged as not determined by the positions (scoring).
+  bool any_degenerate = false;
+  if (const int c = aggregate.column("n_alignment_degenerate"); c >= 0) {
+    for (const auto& r : aggregate.rows) any_degenerate |= !r[c].empty() && r[c] != "0";
+  }
+  if (any_degenerate) {
+    cols.push_back("n_alignment_degenerate");
+    labels.push_back("degenerate align.");
+  }
+  Table t = select_columns(aggregate, cols, labels);
+  // Mean ± 95 % interval in place of the bare mean.
+  for (const auto& m : kIntervalColumns) {
+    const auto it = std::find(cols.begin(), cols.end(), m);
+    if (it == cols.end()) continue;
+    const size_t ci = static_cast<size_t>(it - cols.begin());
+    for (size_t r = 0; r < t.rows.size(); ++r) t.rows[r][ci] = interval_cell(aggregate, r, m);
+  }
+  return t;
+}
+
+double cell_number(const Table& t, size_t row, const std::string& column) {
+  const int c = t.column(column);
+  if (c < 0 || row >= t.rows.size() || t.rows[row][c].empty()) return std::numeric_limits<double>::quiet_NaN();
+  try {
+    return std::stod(t.rows[row][c]);
+  } catch (const std::exception&) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+std::string sig(double v, int digits) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+const char* metric_label(const std::string& m) {
+  if (m == "success_rate") return "success";
+  if (m == "kitti_t_err_pct") return "t_err %";
+  if (m == "kitti_r_err_deg_per_m") return "r_err deg/m";
+  if (m == "ate_trans_rmse_m") return "ATE m";
+  if (m == "endpoint_drift_pct") return "drift %";
+  return m.c_str();
+}
+
+// The comparison section (report.compare): for each group of the aggregate other than the compare
+// column, every value of that column against the baseline value: both means with their intervals,
+// the ratio baseline / value (for error metrics: how many times the baseline's error is; for
+// success: value / baseline) and whether the two 95 % intervals are disjoint. Then one generated
+// sentence per metric with the range of ratios: the figures a reading quotes, computed.
+std::optional<ReportSection> comparison_section(const SweepSpec& spec, const Table& agg) {
+  const ReportSpec& rs = spec.report;
+  const int cc = agg.column(rs.compare_column);
+  if (rs.compare_column.empty() || cc < 0) return std::nullopt;
+  const std::string first_eval = spec.evals.front().name;
+  // Rows of the first evaluation, keyed by the group columns other than the compare column.
+  // The group columns that vary (a constant one, e.g. the only scenario, would only repeat itself).
+  std::vector<std::string> key_cols;
+  for (const auto& k : kGroupColumns) {
+    if (k == rs.compare_column || k == "eval" || (rs.compare_column == "camera_set" && k == "num_cameras") ||
+        (rs.compare_column == "num_cameras" && k == "camera_set"))
+      continue;
+    const int c = agg.column(k);
+    if (c < 0) continue;
+    std::set<std::string> distinct;
+    for (const auto& r : agg.rows) distinct.insert(r[c]);
+    if (distinct.size() > 1) key_cols.push_back(k);
+  }
+  std::vector<std::string> keys;
+  std::map<std::string, std::map<std::string, size_t>> rows;  // key -> compare value -> row
+  std::vector<std::string> values;
+  for (size_t r = 0; r < agg.rows.size(); ++r) {
+    if (agg.column("eval") >= 0 && agg.rows[r][agg.column("eval")] != first_eval) continue;
+    std::string key;
+    for (const auto& k : key_cols) {
+      const int c = agg.column(k);
+      if (c < 0 || agg.rows[r][c].empty()) continue;
+      key += (key.empty() ? "" : ", ") + agg.rows[r][c];
+    }
+    if (key.empty()) key = "all";
+    if (!rows.count(key)) keys.push_back(key);
+    const std::string& v = agg.rows[r][cc];
+    rows[key][v] = r;
+    if (v != rs.compare_baseline && std::find(values.begin(), values.end(), v) == values.end()) values.push_back(v);
+  }
+  ReportSection sec;
+  sec.title = "Comparison with " + rs.compare_column + " " + rs.compare_baseline;
+  sec.paragraphs.push_back(
+      "Computed from aggregate.csv (evaluation `" + first_eval + "`). ratio = baseline / other for the error "
+      "metrics (how many times the baseline's error is), other / baseline for success; \"disjoint\" when the two "
+      "95 % intervals do not overlap (with n=1 there is no interval and nothing is claimed).");
+  for (const auto& m : rs.compare_metrics) {
+    Table t;
+    t.header = {"group", rs.compare_column, std::string(metric_label(m)) + " (" + rs.compare_column + " " +
+                                                rs.compare_baseline + ")",
+                std::string(metric_label(m)), "ratio", "intervals"};
+    std::vector<double> ratios;
+    int better = 0, disjoint_better = 0, compared = 0;
+    const bool higher_is_better = m == "success_rate";
+    for (const auto& key : keys) {
+      const auto& byv = rows[key];
+      const auto b = byv.find(rs.compare_baseline);
+      if (b == byv.end()) continue;
+      for (const auto& v : values) {
+        const auto o = byv.find(v);
+        if (o == byv.end()) continue;
+        const double mb = cell_number(agg, b->second, m), mo = cell_number(agg, o->second, m);
+        const double hb = cell_number(agg, b->second, m + "_ci95"), ho = cell_number(agg, o->second, m + "_ci95");
+        double ratio = std::numeric_limits<double>::quiet_NaN();
+        if (std::isfinite(mb) && std::isfinite(mo)) {
+          ratio = higher_is_better ? (mb > 0 ? mo / mb : ratio) : (mo > 0 ? mb / mo : ratio);
+          ++compared;
+          const bool is_better = higher_is_better ? mo > mb : mo < mb;
+          better += is_better ? 1 : 0;
+          const bool disjoint = std::isfinite(hb) && std::isfinite(ho) &&
+                                (mb - hb > mo + ho || mo - ho > mb + hb);
+          disjoint_better += is_better && disjoint ? 1 : 0;
+          if (std::isfinite(ratio)) ratios.push_back(ratio);
+          t.rows.push_back({key, v, interval_cell(agg, b->second, m), interval_cell(agg, o->second, m),
+                            std::isfinite(ratio) ? sig(ratio, 3) + "x" : "",
+                            !std::isfinite(hb) || !std::isfinite(ho) ? "n=1" : disjoint ? "disjoint" : "overlap"});
+        }
+      }
+    }
+    if (t.rows.empty()) continue;
+    std::string line = std::string(metric_label(m)) + ": " + rs.compare_column + " other than " +
+                       rs.compare_baseline + " is " + (higher_is_better ? "higher" : "lower") + " in " +
+                       std::to_string(better) + " of " + std::to_string(compared) + " comparisons (" +
+                       std::to_string(disjoint_better) + " with disjoint 95 % intervals)";
+    if (!ratios.empty()) {
+      const auto [lo, hi] = std::minmax_element(ratios.begin(), ratios.end());
+      line += "; ratio " + sig(*lo, 3) + "-" + sig(*hi, 3) + "x";
+    }
+    sec.paragraphs.push_back(line + ".");
+    sec.tables.push_back(t);
+    sec.table_captions.push_back(metric_label(m));
+  }
+  if (sec.tables.empty()) return std::nullopt;
+  return sec;
 }
 
 void copy_some_frames(const SweepResult& res, const fs::path& out, ReportSection* frames, ReportSection* overlays) {
   // One middle frame of cam0 and of the last camera per dataset; one error plot per run.
   std::vector<std::string> done;
+  const std::string first_seed = res.rows.empty() ? "" : res.rows.front().keys.at("seed");
   for (const auto& row : res.rows) {
+    if (row.keys.at("seed") != first_seed) continue;  // one seed's frames show the lightings
     const std::string ds = row.keys.at("dataset_id");
     if (std::find(done.begin(), done.end(), ds) != done.end()) continue;
     done.push_back(ds);
@@ -192,7 +348,7 @@ void copy_some_frames(const SweepResult& res, const fs::path& out, ReportSection
     return out;
   };
   for (const auto& row : res.rows) {
-    if (row.keys.at("camera_set") != first_set) continue;
+    if (row.keys.at("camera_set") != first_set || row.keys.at("seed") != first_seed) continue;
     const fs::path run = res.layout.work / "runs" / row.keys.at("run_id");
     const auto over = pngs_in(run / "overlays", "_cam0");
     if (!over.empty()) {
@@ -230,6 +386,7 @@ std::string SweepRunOptions::check() const {
 std::string DemoOptions::check() const {
   if (out.empty()) return "out must name a folder";
   if (jobs < 1 || jobs > 256) return "jobs must be in [1, 256], got " + std::to_string(jobs);
+  if (seeds < 0 || seeds > 100) return "seeds must be in [1, 100] (0 = default), got " + std::to_string(seeds);
   return "";
 }
 
@@ -244,12 +401,55 @@ std::string BenchOptions::check() const {
 
 fs::path source_dir() { return MCVO_SOURCE_DIR; }
 
-std::string source_commit() {
-  const std::string src = source_dir().string();
-  std::string h = capture("git -C '" + src + "' rev-parse --short HEAD 2>/dev/null");
-  if (h.empty()) return "unknown";
-  if (!capture("git -C '" + src + "' status --porcelain --untracked-files=no 2>/dev/null").empty()) h += "-dirty";
-  return h;
+std::pair<std::string, std::string> executable_identity(const fs::path& mcvo) {
+  std::error_code ec;
+  if (mcvo.empty() || fs::equivalent(mcvo, self_executable(), ec)) {
+    return {build_info().id(), build_info_json().dump()};
+  }
+  const std::string text = capture("'" + mcvo.string() + "' version --json 2>/dev/null");
+  const auto j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object() || !j.contains("id") || !j["id"].is_string()) return {"", ""};
+  return {j["id"].get<std::string>(), j.dump()};
+}
+
+std::string describe_binary(const std::string& binary_json) {
+  const auto j = nlohmann::json::parse(binary_json, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object() || !j.contains("id")) return "an unknown binary (it could not name itself)";
+  const BuildInfo b = build_info_from_json(j);
+  return "`" + b.source() + "` (" + b.build_type + ", " + b.compiler + ", baseline ISA " + b.baseline_isa +
+         (b.assertions ? ", assertions on" : "") + (b.dirty ? "; built from a tree with uncommitted changes" : "") +
+         ")";
+}
+
+std::string renderer_isa_summary(const SweepResult& res) {
+  std::vector<std::string> seen;
+  std::map<std::string, int> count;
+  for (const auto& row : res.rows) {
+    const fs::path rj = res.layout.work / "datasets" / row.keys.at("dataset_id") / "dataset" / "render.json";
+    std::ifstream f(rj);
+    if (!f) continue;
+    const auto j = nlohmann::json::parse(f, nullptr, /*allow_exceptions=*/false);
+    if (!j.is_object()) continue;
+    const std::string s = "Embree " + j.value("embree_isa", std::string("?")) + ", shading " +
+                          j.value("shading_isa", std::string("?")) + " on " + j.value("cpu", std::string("?"));
+    const std::string ds = row.keys.at("dataset_id");
+    if (count.count(s + "\n" + ds)) continue;
+    count[s + "\n" + ds] = 1;
+    if (!count.count(s)) seen.push_back(s);
+    ++count[s];
+  }
+  std::string out;
+  for (const auto& s : seen) out += (out.empty() ? "" : "; ") + s + " (" + std::to_string(count[s]) + " dataset(s))";
+  return out;
+}
+
+std::string interval_cell(const Table& agg, size_t row, const std::string& m) {
+  const double mean = cell_number(agg, row, m), hw = cell_number(agg, row, m + "_ci95");
+  const double n = cell_number(agg, row, m + "_n");
+  if (!std::isfinite(mean)) return "";
+  if (!std::isfinite(n)) return format_value(mean);  // a table without interval columns
+  if (n < 2 || !std::isfinite(hw)) return format_value(mean) + " (n=" + std::to_string(static_cast<int>(n)) + ")";
+  return format_value(mean) + " ± " + sig(hw, 2);
 }
 
 std::string machine_description() {
@@ -272,12 +472,7 @@ std::string machine_description() {
   ::uname(&u);
   std::ostringstream s;
   s << cpu << ", " << std::thread::hardware_concurrency() << " logical cores available, " << fixed(mem_gb, 1)
-    << " GiB RAM, " << u.sysname << " " << u.release << ", compiled with g++ " << __VERSION__
-#ifdef NDEBUG
-    << " (optimised, NDEBUG)";
-#else
-    << " (assertions on)";
-#endif
+    << " GiB RAM, " << u.sysname << " " << u.release;
   return s.str();
 }
 
@@ -319,20 +514,57 @@ Report sweep_report(const SweepSpec& spec, const SweepResult& res, const SweepRu
     }
   }
   rep.intro.push_back("Made by `" + (options.command_line.empty() ? "mcvo sweep " + spec.file : options.command_line) +
-                      "` at commit `" + source_commit() + "` on " + utc_now() + ". Sweep file: `" + spec.file + "`.");
+                      "` on " + utc_now() + " with the binary " + describe_binary(res.binary_json) +
+                      " (`mcvo --version`; every run.json, job.json and eval JSON records it under \"binary\"). "
+                      "Sweep file: `" + spec.file + "`.");
+  int reused = 0, redone = 0;
+  for (const auto& o : res.outcomes) {
+    reused += o.reused ? 1 : 0;
+    redone += o.redone_other_binary ? 1 : 0;
+  }
+  std::string reuse = std::to_string(reused) + " of " + std::to_string(res.outcomes.size()) +
+                      " jobs were finished by an earlier invocation of this same binary and reused";
+  if (redone > 0) reuse += "; " + std::to_string(redone) + " finished by another binary were redone";
   rep.intro.push_back(std::to_string(res.outcomes.size() - runs) + " dataset(s), " + std::to_string(runs) +
                       " VO run(s), " + std::to_string(runs_ok) + " finished; this invocation took " +
-                      fixed(res.wall_s, 0) + " s (jobs finished by earlier invocations are reused).");
+                      fixed(res.wall_s, 0) + " s. " + reuse + ": every figure below comes from one binary.");
+  if (const std::string isa = renderer_isa_summary(res); !isa.empty()) {
+    rep.intro.push_back("Renderer SIMD paths (render.json of the datasets): " + isa +
+                        ". Images differ in about 0.03 % of pixels between Embree's AVX-512 and AVX2 kernels "
+                        "(docs/conventions.md).");
+  }
+  if (!spec.report.description.empty()) {
+    ReportSection what;
+    what.title = "What was run";
+    what.paragraphs = spec.report.description;
+    rep.sections.push_back(what);
+  }
   ReportSection table;
   table.title = "Results";
   table.paragraphs.push_back(
-      "Means over seeds and trajectories of each group (aggregate.csv; every run in summary.csv). "
-      "success = fraction of frames tracked, a run that failed counts 0; t_err / r_err = KITTI-style "
-      "segment errors; ATE = absolute trajectory RMSE after " + spec.evals.front().align +
-      " alignment; drift = endpoint drift per distance travelled; RTF = real-time factor reported by `mcvo run`.");
+      "Each cell is the mean over the runs of its group (its seeds x trajectories; aggregate.csv, every run in "
+      "summary.csv) ± the half-width of a two-sided 95 % Student-t interval for that mean, "
+      "t(0.975, n-1) s / sqrt(n) with s the sample standard deviation over the n runs that have the figure; "
+      "\"(n=1)\": a single run, no interval. success = fraction of frames tracked, a run that failed counts 0; "
+      "t_err / r_err = KITTI-style segment errors; ATE = absolute trajectory RMSE after " +
+      spec.evals.front().align +
+      " alignment; drift = endpoint drift per distance travelled; RTF = real-time factor reported by `mcvo run` "
+      "(mean only).");
   table.tables.push_back(report_table(spec, res.aggregate));
   table.table_captions.push_back("");
+  if (const int c = res.aggregate.column("n_alignment_degenerate"); c >= 0) {
+    int degenerate = 0;
+    for (const auto& r : res.aggregate.rows) degenerate += r[c].empty() ? 0 : std::stoi(r[c]);
+    if (degenerate > 0) {
+      table.paragraphs.push_back(
+          "Warning: " + std::to_string(degenerate) +
+          " run(s) had positions too close to a line to fix the alignment's rotation about it; the evaluation "
+          "took that rotation from elsewhere and flagged it (column `alignment` of summary.csv, "
+          "\"degenerate align.\" above): their rotation errors are not comparable.");
+    }
+  }
   rep.sections.push_back(table);
+  if (auto cmp = comparison_section(spec, res.aggregate)) rep.sections.push_back(*cmp);
   if (!res.plots.empty()) {
     ReportSection plots;
     plots.title = "Plots";
@@ -362,7 +594,9 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepRunOptions& options) {
   fs::create_directories(options.out);
   write_file_atomic(options.out / "summary.csv", to_csv(res.summary));
   write_file_atomic(options.out / "aggregate.csv", to_csv(res.aggregate));
-  write_file_atomic(options.out / "sweep.json", grid_json(spec, expand_grid(spec)).dump(2) + "\n");
+  nlohmann::json sj = grid_json(spec, expand_grid(spec));
+  sj["binary"] = nlohmann::json::parse(res.binary_json.empty() ? "{}" : res.binary_json, nullptr, false);
+  write_file_atomic(options.out / "sweep.json", sj.dump(2) + "\n");
   res.plots = make_plots(spec, options);
   write_report(sweep_report(spec, res, options), options.out);
   if (options.progress) {
@@ -389,14 +623,19 @@ SweepSpec demo_spec(const DemoOptions& o) {
   s.set.insert(s.set.end(), o.set.begin(), o.set.end());
   s.scenarios = {ScenarioVariant{"default", "", {}}};
   s.lightings = {"day", "nir", "unlit"};
+  // Several seeds (another city, other noise) so that the tables give a spread, not an anecdote.
+  const int seeds = o.seeds > 0 ? o.seeds : (o.quick ? 1 : 5);
+  for (int k = 1; k <= seeds; ++k) s.seeds.push_back(k);
   s.camera_sets = {CameraSet{"full", {}}, CameraSet{"stereo", {0, 1}}};
+  s.report.compare_column = "camera_set";
+  s.report.compare_baseline = "stereo";
   EvalSpec e;
   e.plots = true;
   s.evals = {e};
   s.overlay_every = o.quick ? 20 : 40;
   s.plot.x = "lighting";
   s.plot.group = "camera_set";
-  s.plot.metrics = {"success_rate", "endpoint_drift_pct", "kitti_t_err_pct"};
+  s.plot.metrics = {"success_rate", "endpoint_drift_pct", "kitti_t_err_pct", "ate_trans_rmse_m"};
   return s;
 }
 
@@ -420,12 +659,16 @@ int run_demo(const DemoOptions& o, const SweepRunOptions& base) {
   rep.intro.insert(rep.intro.begin(),
                    "The default scenario (`" + fs::path(spec.scenario).filename().string() +
                        "`, overrides `" + overrides +
-                       "`) rendered under three lightings; the VO runs on every camera of the rig and on the front "
+                       "`) rendered under three lightings with " + std::to_string(spec.seeds.size()) +
+                       " seed(s) each (seed 1.." + std::to_string(spec.seeds.size()) +
+                       ": another city and other noise); the VO runs on every camera of the rig and on the front "
                        "stereo pair (cameras 0, 1) of the same images, and each run is scored against the exact "
                        "ground truth.");
   ReportSection frames, overlays;
   frames.title = "Sample frames";
-  frames.paragraphs.push_back("The middle frame of the first and last camera of each dataset, reduced.");
+  frames.paragraphs.push_back("The middle frame of the first and last camera of each dataset of seed " +
+                              (spec.seeds.empty() ? std::string("(scenario's)") : std::to_string(spec.seeds.front())) +
+                              ", reduced.");
   frames.image_grid = true;
   overlays.title = "Overlays and error plots (" + spec.camera_sets.front().name + ")";
   overlays.image_grid = true;
@@ -496,7 +739,9 @@ int run_bench_e2e(const BenchOptions& o, const SweepRunOptions& base) {
   std::string overrides;
   for (const auto& s : spec.set) overrides += (overrides.empty() ? "" : " ") + s;
   rep.intro.push_back("Command: `" + (ro.command_line.empty() ? std::string("mcvo bench e2e") : ro.command_line) +
-                      "` at commit `" + source_commit() + "` on " + utc_now() + ".");
+                      "` on " + utc_now() + " with the binary " + describe_binary(res.binary_json) + ".");
+  if (const std::string isa = renderer_isa_summary(res); !isa.empty())
+    rep.intro.push_back("Renderer SIMD paths (render.json): " + isa + ".");
   rep.intro.push_back("Machine: " + machine_description() + ". Load average (1, 5, 15 min) before: " +
                       load_before + ", after: " + load_after +
                       " (a load above the core count means other processes shared the cores and the RTF is lower "

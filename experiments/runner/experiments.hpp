@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iosfwd>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "experiments/runner/report.hpp"
@@ -39,6 +40,9 @@ struct SweepResult {
   int failed_jobs = 0;
   double wall_s = 0.0;
   SweepLayout layout;
+  // Identity of the executable every job ran (`<mcvo> version --json`, core/build_info.hpp).
+  std::string binary_id;
+  std::string binary_json;
 };
 
 // Runs (or resumes) a sweep and writes out/{summary.csv, aggregate.csv, plots/*.png,
@@ -56,6 +60,7 @@ struct DemoOptions {
   std::filesystem::path work;      // "" = <mcvo dir>/work/demo
   std::string scenario;            // "" = experiments/scenarios/default.yaml in the source tree
   bool quick = false;              // smaller and shorter, for a smoke test
+  int seeds = 0;                   // seeds 1..seeds per lighting; 0 = 5 (published results), 1 with quick
   std::vector<std::string> set;    // extra scenario overrides
   int jobs = 2;
   std::string check() const;
@@ -81,9 +86,19 @@ int run_bench_e2e(const BenchOptions& options, const SweepRunOptions& run_option
 
 // The source tree this binary was built from (for default scenario and script paths).
 std::filesystem::path source_dir();
-// One paragraph describing CPU, cores, memory, OS and compiler (for benchmark READMEs).
+// One paragraph describing CPU, cores, memory and OS (the compiler is in the binary's identity).
 std::string machine_description();
-// `git rev-parse --short HEAD` of the source tree plus "-dirty" if needed; "unknown" without git.
-std::string source_commit();
+// The identity of an mcvo executable as (BuildInfo::id(), the "binary" JSON object as text): this
+// process's own when `mcvo` is this executable, else what `<mcvo> version --json` prints
+// (("", "") when it cannot tell: jobs of an unknown binary are never reused).
+std::pair<std::string, std::string> executable_identity(const std::filesystem::path& mcvo);
+// One line naming a binary for reports: "`f745287` (Release, GNU 12.2.0 -O3 -DNDEBUG, baseline sse2)".
+std::string describe_binary(const std::string& binary_json);
+// The renderer's SIMD paths of the datasets (their render.json), e.g. "Embree avx512, shading
+// avx512 (cpu) on AMD EPYC" ("" when no dataset says).
+std::string renderer_isa_summary(const SweepResult& result);
+// A Markdown cell "mean ± half-width" (95 % Student-t, see stats.hpp), "mean (n=1)" or "" from an
+// aggregate row's <metric>, <metric>_ci95 and <metric>_n.
+std::string interval_cell(const Table& aggregate, size_t row, const std::string& metric);
 
 }  // namespace mcvo::runner

@@ -43,6 +43,11 @@ nlohmann::json to_json(const JobRecord& r) {
   j["failed_command"] = r.failed_command;
   j["wall_s"] = r.wall_s;
   j["commands"] = r.commands;
+  nlohmann::json binary = nlohmann::json::object();
+  if (!r.binary_json.empty()) binary = nlohmann::json::parse(r.binary_json, nullptr, /*allow_exceptions=*/false);
+  if (!binary.is_object()) binary = nlohmann::json::object();
+  binary["id"] = r.binary_id;
+  j["binary"] = binary;
   j["steps"] = nlohmann::json::array();
   for (const auto& s : r.steps) {
     j["steps"].push_back({{"name", s.name}, {"command", s.command}, {"exit_code", s.exit_code},
@@ -57,7 +62,7 @@ bool process_alive(long pid) {
 }
 
 // Runs one job's commands in a fresh staging folder and renames it into place.
-JobRecord execute(const Job& job, int serial) {
+JobRecord execute(const Job& job, int serial, const RunnerOptions& options) {
   const fs::path staging = staging_path(job.dir, serial);
   register_temporary(staging);  // removed if the runner gets SIGINT/SIGTERM
   fs::remove_all(staging);
@@ -67,6 +72,8 @@ JobRecord execute(const Job& job, int serial) {
   rec.id = job.id;
   rec.status = "ok";
   rec.commands = planned_commands(job);
+  rec.binary_id = options.binary_id;
+  rec.binary_json = options.binary_json;
   const auto start = std::chrono::steady_clock::now();
   for (const auto& cmd : job.commands) {
     std::vector<std::string> argv, shown;
@@ -141,6 +148,10 @@ std::optional<JobRecord> read_job_record(const fs::path& dir) {
     r.failed_command = j.value("failed_command", "");
     r.wall_s = j.value("wall_s", 0.0);
     if (j.contains("commands")) r.commands = j.at("commands").get<std::vector<std::string>>();
+    if (j.contains("binary") && j["binary"].is_object()) {
+      r.binary_json = j["binary"].dump();
+      if (j["binary"].contains("id") && j["binary"]["id"].is_string()) r.binary_id = j["binary"]["id"].get<std::string>();
+    }
     for (const auto& s : j.at("steps")) {
       StepRecord step;
       step.name = s.at("name").get<std::string>();
@@ -221,8 +232,11 @@ std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const RunnerOptio
       throw InputError(dir.string(), 0, "",
                        "exists and is not a job folder (no " + std::string(kRecordName) +
                            "): mcvo never deletes what it did not create; move it away or choose another --work");
-    if (rec && rec->id == jobs[i].id && rec->commands == planned_commands(jobs[i]) &&
-        (rec->status == "ok" || !options.retry_failed)) {
+    const bool same_plan = rec && rec->id == jobs[i].id && rec->commands == planned_commands(jobs[i]);
+    if (same_plan && rec->binary_id != options.binary_id) outcome[i].redone_other_binary = true;
+    // An unknown binary (a record without identity, an executable that cannot tell) matches none.
+    const bool same_binary = rec && !rec->binary_id.empty() && rec->binary_id == options.binary_id;
+    if (same_plan && same_binary && (rec->status == "ok" || !options.retry_failed)) {
       state[i] = State::kFinished;
       outcome[i].status = rec->status;
       outcome[i].reused = true;
@@ -235,13 +249,16 @@ std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const RunnerOptio
   std::condition_variable cv;
   int started = 0, finished = 0;
   const int reused = static_cast<int>(jobs.size()) - to_run;
+  int other_binary = 0;
+  for (const auto& o : outcome) other_binary += o.redone_other_binary ? 1 : 0;
   auto say = [&](const std::string& line) {
     if (options.progress) *options.progress << line << std::endl;
   };
   if (options.progress) {
     std::ostringstream s;
-    s << "runner: " << jobs.size() << " jobs, " << reused << " already finished, " << to_run
+    s << "runner: " << jobs.size() << " jobs, " << reused << " already finished by this binary, " << to_run
       << " to run on " << options.jobs << " worker(s)";
+    if (other_binary > 0) s << " (" << other_binary << " of them finished by another binary: redone)";
     say(s.str());
   }
   const int width = static_cast<int>(std::to_string(to_run).size());
@@ -293,7 +310,7 @@ std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const RunnerOptio
       lock.unlock();
       JobRecord rec;
       try {
-        rec = execute(jobs[pick], serial);
+        rec = execute(jobs[pick], serial, options);
       } catch (const std::exception& e) {
         rec.id = jobs[pick].id;
         rec.status = "failed";

@@ -6,13 +6,16 @@
 // exit codes, times, peak memory) is written into it and the folder is renamed to `<dir>`.
 // A folder `<dir>` holding a job.json is therefore a finished job, and a rerun skips it; a
 // killed run leaves only a staging folder of a dead process, which the next run removes.
-// A finished job whose recorded command lines differ from the current ones (the sweep file
-// changed) is redone.
+// A finished job is reused only when both its recorded command lines (the sweep file may have
+// changed) and the identity of the binary that ran them (core/build_info.hpp: a rebuilt mcvo
+// may give other figures) equal the current ones; otherwise it is redone.
 #include <filesystem>
 #include <iosfwd>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "core/build_info.hpp"
 
 namespace mcvo::runner {
 
@@ -46,6 +49,8 @@ struct JobRecord {
   std::vector<StepRecord> steps;
   std::vector<std::string> commands;  // every planned command line (a changed plan redoes the job)
   double wall_s = 0.0;
+  std::string binary_id;    // BuildInfo::id() of the binary that ran the commands ("" = not recorded)
+  std::string binary_json;  // its whole "binary" object, as JSON text
 };
 
 // The record of a finished job, or nothing if <dir> or its job.json is missing or unreadable.
@@ -55,12 +60,18 @@ struct JobOutcome {
   std::string id;
   std::string status;    // "ok" | "failed" | "blocked" (a dependency failed)
   bool reused = false;   // finished by an earlier invocation, not run now
+  // A finished job that was redone because another binary (or an unrecorded one) had made it.
+  bool redone_other_binary = false;
   JobRecord record;      // empty for blocked jobs
 };
 
 struct RunnerOptions {
   int jobs = 1;               // jobs running at the same time
   bool retry_failed = false;  // rerun jobs whose folder records a failure
+  // Identity of the executable the commands run (recorded in job.json "binary"; a finished job
+  // recorded by another binary is redone). Default: this process's own binary.
+  std::string binary_id = build_info().id();
+  std::string binary_json;    // the whole "binary" object as JSON text; "" = {"id": binary_id}
   std::ostream* progress = nullptr;  // one line per job start/finish; nullptr = silent
   std::string check() const;
 };

@@ -7,6 +7,8 @@
 #include <chrono>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "core/test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -66,6 +68,38 @@ TEST(JobQueue, FinishedJobIsSkippedOnRerun) {
   EXPECT_EQ(again[0].status, "ok");
   EXPECT_TRUE(again[0].reused);
   EXPECT_EQ(count_lines(counter), 1);
+}
+
+TEST(JobQueue, AJobFinishedByAnotherBinaryIsRedone) {
+  TempDir tmp;
+  const fs::path counter = tmp.path() / "calls.txt";
+  Job j{"a", tmp.path() / "a", {}, {sh("count", "echo x >> " + counter.string() + "; touch {out}/done")}};
+  RunnerOptions first;
+  first.binary_id = "abc1234 (Release, GNU 12.2.0, baseline sse2)";
+  first.binary_json = R"({"commit": "abc1234", "dirty": false})";
+  run_jobs({j}, first);
+  const auto rec = read_job_record(j.dir);
+  ASSERT_TRUE(rec.has_value());
+  EXPECT_EQ(rec->binary_id, first.binary_id);
+  EXPECT_NE(read_text(j.dir / "job.json").find("\"commit\": \"abc1234\""), std::string::npos);
+  // Same command line, same binary: reused.
+  auto out = run_jobs({j}, first);
+  EXPECT_TRUE(out[0].reused);
+  EXPECT_EQ(count_lines(counter), 1);
+  // Same command line, another binary (a rebuild after a commit): redone, and recorded as such.
+  RunnerOptions second = first;
+  second.binary_id = "def5678 (Release, GNU 12.2.0, baseline sse2)";
+  out = run_jobs({j}, second);
+  EXPECT_FALSE(out[0].reused);
+  EXPECT_TRUE(out[0].redone_other_binary);
+  EXPECT_EQ(count_lines(counter), 2);
+  EXPECT_EQ(read_job_record(j.dir)->binary_id, second.binary_id);
+  // A record without identity (written before identities existed) is never taken for this binary.
+  test::write_text(j.dir / "job.json", R"({"id": "a", "status": "ok", "steps": [], "commands": )" +
+                                     nlohmann::json(planned_commands(j)).dump() + "}");
+  out = run_jobs({j}, second);
+  EXPECT_FALSE(out[0].reused);
+  EXPECT_EQ(count_lines(counter), 3);
 }
 
 TEST(JobQueue, FailureStopsTheJobBlocksDependentsAndIsKeptUnlessRetried) {

@@ -11,19 +11,24 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "core/build_info_json.hpp"
 #include "core/error.hpp"
+#include "experiments/runner/stats.hpp"
 
 namespace fs = std::filesystem;
 
 namespace mcvo::runner {
 
 const std::vector<std::string> kKeyColumns = {"run_id", "dataset_id", "scenario", "lighting", "trajectory",
-                                              "seed", "camera_set", "num_cameras", "eval", "status"};
+                                              "seed", "camera_set", "num_cameras", "eval", "status",
+                                              "alignment", "binary"};
 const std::vector<std::string> kMetricColumns = {
     "ate_trans_rmse_m", "ate_rot_rmse_deg", "rpe_trans_rmse_m", "rpe_rot_rmse_deg", "kitti_t_err_pct",
     "kitti_r_err_deg_per_m", "endpoint_drift_pct", "matched", "success_rate", "resets",
     "realtime_factor", "vo_wall_s", "input_duration_s", "track_ms_mean", "peak_rss_mb"};
 const std::vector<std::string> kGroupColumns = {"scenario", "lighting", "camera_set", "num_cameras", "eval"};
+const std::vector<std::string> kIntervalColumns = {"success_rate", "kitti_t_err_pct", "kitti_r_err_deg_per_m",
+                                                   "ate_trans_rmse_m", "endpoint_drift_pct"};
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -83,6 +88,21 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// "degenerate" (with where the harness took the free rotation from, "degenerate:<source>") when
+// the evaluation says its alignment was not determined by the positions alone (near-collinear
+// paths), else "". Reads "alignment": {"degenerate", "roll_source"} or the flat "align_degenerate".
+std::string alignment_flag(const nlohmann::json& j) {
+  auto truthy = [](const nlohmann::json& v) { return v.is_boolean() && v.get<bool>(); };
+  const nlohmann::json a = j.contains("alignment") && j["alignment"].is_object() ? j["alignment"] : nlohmann::json();
+  const bool degenerate = (j.contains("align_degenerate") && truthy(j["align_degenerate"])) ||
+                          (a.is_object() && a.contains("degenerate") && truthy(a["degenerate"]));
+  if (!degenerate) return "";
+  std::string source;
+  if (a.is_object() && a.contains("roll_source") && a["roll_source"].is_string()) source = a["roll_source"];
+  else if (j.contains("align_roll_source") && j["align_roll_source"].is_string()) source = j["align_roll_source"];
+  return source.empty() ? "degenerate" : "degenerate:" + source;
 }
 
 int count_cameras(const fs::path& dataset) {
@@ -188,6 +208,14 @@ ResultRow read_run(const fs::path& run_dir, const std::string& eval_name) {
     return row;
   }
   row.keys["status"] = rec->status == "ok" ? "ok" : "failed:" + rec->failed_command;
+  // The source the job's binary was built from (job.json "binary"; core/build_info.hpp).
+  if (!rec->binary_json.empty()) {
+    const auto b = nlohmann::json::parse(rec->binary_json, nullptr, /*allow_exceptions=*/false);
+    const BuildInfo info = build_info_from_json(b);
+    row.keys["binary"] = info.commit.empty() ? "unknown" : info.source();
+  } else {
+    row.keys["binary"] = "unknown";
+  }
   for (const auto& s : rec->steps) {
     if (s.name == "run") row.values["peak_rss_mb"] = s.peak_rss_mb;
   }
@@ -197,6 +225,7 @@ ResultRow read_run(const fs::path& run_dir, const std::string& eval_name) {
                           "success_rate", "resets"}) {
       row.values[k] = json_number(*j, k);
     }
+    row.keys["alignment"] = alignment_flag(*j);
   } else if (row.ok()) {
     row.keys["status"] = "failed:no-eval-json";
   }
@@ -261,8 +290,15 @@ Table aggregate(const std::vector<ResultRow>& rows) {
   t.header = kGroupColumns;
   t.header.push_back("n_runs");
   t.header.push_back("n_failed");
+  t.header.push_back("n_seeds");
   t.header.insert(t.header.end(), kMetricColumns.begin(), kMetricColumns.end());
+  for (const auto& m : kIntervalColumns) {
+    t.header.push_back(m + "_ci95");
+    t.header.push_back(m + "_n");
+  }
   for (const auto& m : medians) t.header.push_back(m + "_median");
+  t.header.push_back("n_alignment_degenerate");
+  t.header.push_back("binary");
 
   std::vector<std::vector<std::string>> order;
   std::map<std::vector<std::string>, std::vector<const ResultRow*>> groups;
@@ -279,18 +315,21 @@ Table aggregate(const std::vector<ResultRow>& rows) {
     for (const auto* r : members) failed += r->ok() ? 0 : 1;
     cells.push_back(std::to_string(members.size()));
     cells.push_back(std::to_string(failed));
-    for (const auto& m : kMetricColumns) {
-      double sum = 0;
-      int n = 0;
-      for (const auto* r : members) {
-        double v = r->values.at(m);
-        if (m == "success_rate" && !r->ok()) v = 0.0;
-        if (std::isfinite(v)) {
-          sum += v;
-          ++n;
-        }
-      }
-      cells.push_back(format_value(n ? sum / n : kNaN));
+    std::vector<std::string> seeds;
+    for (const auto* r : members) {
+      if (std::find(seeds.begin(), seeds.end(), r->keys.at("seed")) == seeds.end()) seeds.push_back(r->keys.at("seed"));
+    }
+    cells.push_back(std::to_string(seeds.size()));
+    auto values_of = [&](const std::string& m) {
+      std::vector<double> v;
+      for (const auto* r : members) v.push_back(m == "success_rate" && !r->ok() ? 0.0 : r->values.at(m));
+      return v;
+    };
+    for (const auto& m : kMetricColumns) cells.push_back(format_value(mean_interval_95(values_of(m)).mean));
+    for (const auto& m : kIntervalColumns) {
+      const MeanInterval mi = mean_interval_95(values_of(m));
+      cells.push_back(format_value(mi.half_width));
+      cells.push_back(std::to_string(mi.n));
     }
     for (const auto& m : medians) {
       std::vector<double> v;
@@ -299,6 +338,16 @@ Table aggregate(const std::vector<ResultRow>& rows) {
       }
       cells.push_back(format_value(median(v)));
     }
+    int degenerate = 0;
+    std::string binary;
+    for (const auto* r : members) {
+      degenerate += r->keys.at("alignment").rfind("degenerate", 0) == 0 ? 1 : 0;
+      const std::string& b = r->keys.at("binary");
+      if (b.empty()) continue;
+      binary = binary.empty() || binary == b ? b : "mixed";
+    }
+    cells.push_back(std::to_string(degenerate));
+    cells.push_back(binary);
     t.rows.push_back(cells);
   }
   return t;

@@ -28,6 +28,9 @@ extern const std::vector<std::string> kKeyColumns;
 extern const std::vector<std::string> kMetricColumns;
 // Group keys the aggregate keeps (trajectory and seed are averaged over).
 extern const std::vector<std::string> kGroupColumns;
+// Metrics whose aggregate carries a 95 % Student-t interval over the group's runs
+// (<metric>_ci95: half-width, <metric>_n: runs with a value; experiments/runner/stats.hpp).
+extern const std::vector<std::string> kIntervalColumns;
 
 struct ResultRow {
   std::map<std::string, std::string> keys;  // every kKeyColumns entry
@@ -45,9 +48,11 @@ std::vector<ResultRow> collect_rows(const SweepSpec& spec, const SweepGrid& grid
 Table rows_table(const std::vector<ResultRow>& rows);
 
 // Groups rows by kGroupColumns (in order of first appearance). Per group: n_runs, n_failed,
-// the mean of every metric over runs that have it, and medians of the drift metrics.
-// success_rate counts a failed run as 0 (the VO produced nothing usable); the other metrics
-// are over the runs that finished.
+// n_seeds (distinct seeds), the mean of every metric over runs that have it, for
+// kIntervalColumns the half-width of the 95 % Student-t interval of that mean and the number of
+// runs behind it, medians of the drift metrics, and binary (the source every row was made from,
+// or "mixed"). success_rate counts a failed run as 0 (the VO produced nothing usable); the other
+// metrics are over the runs that finished.
 Table aggregate(const std::vector<ResultRow>& rows);
 
 // Number formatting used in every table: %.4g, NaN as "".

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <sstream>
 
 #include "core/test_support.hpp"
 #include "experiments/runner/experiments.hpp"
@@ -58,6 +59,47 @@ TEST(Summary, AggregateAveragesSeedsAndCountsFailedRunsAsZeroSuccess) {
   EXPECT_EQ(cell(t, 1, "lighting"), "night");
   EXPECT_EQ(cell(t, 1, "success_rate"), "0.25");
   EXPECT_EQ(cell(t, 1, "endpoint_drift_pct_median"), "8");
+}
+
+TEST(Summary, AggregateGivesA95PercentStudentTIntervalOverSeeds) {
+  const std::vector<ResultRow> rows = {
+      fixture_row("day", "1", "ok", 1.0, 2.0),
+      fixture_row("day", "2", "ok", 0.5, 4.0),
+      fixture_row("day", "3", "failed:run", std::nan(""), std::nan("")),
+      fixture_row("day", "4", "ok", 0.9, 9.0),
+      fixture_row("night", "1", "ok", 0.25, 8.0),
+  };
+  const Table t = aggregate(rows);
+  EXPECT_EQ(cell(t, 0, "n_seeds"), "4");
+  // drift over the three finished runs {2, 4, 9}: mean 5, s = sqrt(13), t_{0.975,2} = 4.302652730.
+  EXPECT_EQ(cell(t, 0, "endpoint_drift_pct_n"), "3");
+  EXPECT_EQ(cell(t, 0, "endpoint_drift_pct_ci95"), format_value(4.302652730 * std::sqrt(13.0) / std::sqrt(3.0)));
+  // success over all four runs, the failed one as 0: {1, 0.5, 0, 0.9}, t_{0.975,3} = 3.182446305.
+  const std::vector<double> s = {1.0, 0.5, 0.0, 0.9};
+  const double mean = 0.6;
+  double ss = 0;
+  for (double v : s) ss += (v - mean) * (v - mean);
+  EXPECT_EQ(cell(t, 0, "success_rate_n"), "4");
+  EXPECT_EQ(cell(t, 0, "success_rate_ci95"), format_value(3.182446305 * std::sqrt(ss / 3.0) / 2.0));
+  // One run: a mean and no interval.
+  EXPECT_EQ(cell(t, 1, "endpoint_drift_pct_n"), "1");
+  EXPECT_EQ(cell(t, 1, "endpoint_drift_pct_ci95"), "");
+  EXPECT_EQ(interval_cell(t, 1, "endpoint_drift_pct"), "8 (n=1)");
+  // 4.3027 * 3.6056 / 1.7321 = 8.96, shown to 2 significant digits.
+  EXPECT_EQ(interval_cell(t, 0, "endpoint_drift_pct"), "5 ± 9");
+  EXPECT_EQ(interval_cell(t, 0, "ate_trans_rmse_m"), "");  // nobody reported it
+}
+
+TEST(Summary, AggregateCountsDegenerateAlignmentsAndNamesTheBinary) {
+  std::vector<ResultRow> rows = {fixture_row("day", "1", "ok", 1.0, 2.0), fixture_row("day", "2", "ok", 1.0, 3.0)};
+  rows[0].keys["alignment"] = "degenerate";
+  rows[0].keys["binary"] = rows[1].keys["binary"] = "abc1234";
+  Table t = aggregate(rows);
+  EXPECT_EQ(cell(t, 0, "n_alignment_degenerate"), "1");
+  EXPECT_EQ(cell(t, 0, "binary"), "abc1234");
+  rows[1].keys["binary"] = "def5678";
+  t = aggregate(rows);
+  EXPECT_EQ(cell(t, 0, "binary"), "mixed");
 }
 
 TEST(Summary, CsvRoundTripsQuotesCommasAndEmptyCells) {
@@ -121,6 +163,7 @@ class FakeSweep : public ::testing::Test {
   void TearDown() override {
     ::unsetenv("FAKE_MCVO_CALLS");
     ::unsetenv("FAKE_MCVO_FAIL_UNLIT");
+    ::unsetenv("FAKE_MCVO_ID");
   }
   int calls(const std::string& prefix) const {
     if (!fs::exists(calls_)) return 0;
@@ -188,6 +231,70 @@ TEST_F(FakeSweep, RerunRedoesOnlyWhatIsMissing) {
   EXPECT_EQ(calls("run"), 13);
   EXPECT_FALSE(fs::exists(ro_.work / "runs" / "base_unlit_s2_c4.tmp-999999999-1"));
   EXPECT_EQ(stable(), first);
+}
+
+TEST_F(FakeSweep, ReportShowsMeansWithIntervalsOverSeeds) {
+  run_sweep(spec_, ro_);
+  const std::string md = read_text(ro_.out / "README.md");
+  // Two seeds of drift 10/N + seed: {6, 7} for N = 2, mean 6.5, s = 1/sqrt(2), half-width
+  // t_{0.975,1} s / sqrt(2) = 12.706 / 2 = 6.4.
+  EXPECT_NE(md.find("| 6.5 ± 6.4 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("95 % Student-t interval"), std::string::npos);
+  EXPECT_NE(md.find("with the binary `fake1`"), std::string::npos) << md;
+  EXPECT_EQ(cell(read_csv(ro_.out / "summary.csv"), 0, "binary"), "fake1");
+  // A single seed: "(n=1)", never an interval.
+  spec_.seeds = {1};
+  ro_.out = tmp_.path() / "results1";
+  ro_.work = tmp_.path() / "work1";
+  run_sweep(spec_, ro_);
+  const std::string md1 = read_text(ro_.out / "README.md");
+  EXPECT_NE(md1.find("| 6 (n=1) |"), std::string::npos) << md1;
+  std::istringstream lines(md1);
+  for (std::string line; std::getline(lines, line);) {
+    if (!line.empty() && line[0] == '|') EXPECT_EQ(line.find("±"), std::string::npos) << line;
+  }
+}
+
+TEST_F(FakeSweep, ComparisonAndDescriptionAreGeneratedFromTheSpecAndTheRuns) {
+  spec_.report.description = {"Two lightings, two seeds, three camera sets."};
+  spec_.report.compare_column = "num_cameras";
+  spec_.report.compare_baseline = "2";
+  spec_.report.compare_metrics = {"ate_trans_rmse_m", "endpoint_drift_pct"};
+  run_sweep(spec_, ro_);
+  const std::string md = read_text(ro_.out / "README.md");
+  EXPECT_NE(md.find("## What was run\n\nTwo lightings, two seeds, three camera sets."), std::string::npos) << md;
+  EXPECT_NE(md.find("## Comparison with num_cameras 2"), std::string::npos) << md;
+  // ATE = 1/N in both seeds (no spread): 0.5 against 0.25 (N = 4) and 0.1 (N = 10), per lighting.
+  EXPECT_NE(md.find("ATE m: num_cameras other than 2 is lower in 4 of 4 comparisons (4 with disjoint 95 % "
+                    "intervals); ratio 2-5x."),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| day | 4 | 0.5 ± 0 | 0.25 ± 0 | 2x | disjoint |"), std::string::npos) << md;
+  // Drift 10/N + seed: seeds 1 and 2 spread it by 0.5, t_{0.975,1} = 12.7: the intervals overlap.
+  EXPECT_NE(md.find("| day | 4 | 6.5 ± 6.4 | 4 ± 6.4 | 1.62x | overlap |"), std::string::npos) << md;
+}
+
+TEST_F(FakeSweep, JobsOfAnotherBinaryAreRedoneAndTheReportSaysSo) {
+  run_sweep(spec_, ro_);
+  EXPECT_EQ(calls("run"), 12);
+  // Same command lines, another binary: nothing is reused.
+  ::setenv("FAKE_MCVO_ID", "2", 1);
+  SweepResult res = run_sweep(spec_, ro_);
+  EXPECT_EQ(calls("render"), 8);
+  EXPECT_EQ(calls("run"), 24);
+  int redone = 0;
+  for (const auto& o : res.outcomes) redone += o.redone_other_binary ? 1 : 0;
+  EXPECT_EQ(redone, 16);
+  EXPECT_NE(read_text(ro_.out / "README.md").find("16 finished by another binary were redone"), std::string::npos);
+  EXPECT_EQ(cell(read_csv(ro_.out / "summary.csv"), 0, "binary"), "fake2");
+  // The same binary again: everything is reused, and the report says from which binary.
+  res = run_sweep(spec_, ro_);
+  EXPECT_EQ(calls("run"), 24);
+  const std::string md = read_text(ro_.out / "README.md");
+  EXPECT_NE(md.find("16 of 16 jobs were finished by an earlier invocation of this same binary"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("`fake2`"), std::string::npos);
+  ::unsetenv("FAKE_MCVO_ID");
 }
 
 TEST_F(FakeSweep, FailedRunsAreReportedCountedAndRetriedOnRequest) {

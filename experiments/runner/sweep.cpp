@@ -1,5 +1,6 @@
 #include "experiments/runner/sweep.hpp"
 
+#include <algorithm>
 #include <set>
 #include <sstream>
 
@@ -10,6 +11,11 @@ namespace fs = std::filesystem;
 
 namespace mcvo::runner {
 namespace {
+
+// The metrics the aggregate gives an interval for (summary.cpp kIntervalColumns): only those can
+// be compared with their spread.
+const std::vector<std::string> kIntervalColumnNames = {"success_rate", "kitti_t_err_pct", "kitti_r_err_deg_per_m",
+                                                       "ate_trans_rmse_m", "endpoint_drift_pct"};
 
 bool safe_name(const std::string& s) {
   return !s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.-") ==
@@ -263,6 +269,24 @@ SweepSpec load_sweep(const std::string& path, const std::vector<std::string>& ov
     p.read("group", s.plot.group, "aggregate column giving one line per value");
     if (p.has("metrics")) s.plot.metrics = read_strings(p, "metrics", "aggregate columns to plot");
     p.finish();
+  }
+  {
+    ConfigReader rp = r.child("report", "text of the generated README beyond its tables");
+    s.report.description = read_strings(rp, "description", "paragraphs describing what was run (no figures)");
+    ConfigReader c = rp.child("compare", "one group column's values against a baseline value");
+    c.read("column", s.report.compare_column, "aggregate column to compare along (e.g. camera_set; '' = none)",
+           {"", "camera_set", "num_cameras", "lighting", "scenario"});
+    c.read("baseline", s.report.compare_baseline, "the column's value the others are compared with");
+    if (c.has("metrics")) s.report.compare_metrics = read_strings(c, "metrics", "metrics to compare");
+    if (!s.report.compare_column.empty() && s.report.compare_baseline.empty())
+      c.fail("baseline", "the baseline value of report.compare.column");
+    for (const auto& m : s.report.compare_metrics) {
+      if (std::find(kIntervalColumnNames.begin(), kIntervalColumnNames.end(), m) == kIntervalColumnNames.end())
+        c.fail("metrics", "metrics among success_rate, kitti_t_err_pct, kitti_r_err_deg_per_m, ate_trans_rmse_m, "
+                          "endpoint_drift_pct; got '" + m + "'");
+    }
+    c.finish();
+    rp.finish();
   }
   r.finish();
   if (const auto err = s.check(); !err.empty()) throw InputError(path, 0, "", err);

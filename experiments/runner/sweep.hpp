@@ -39,6 +39,17 @@ struct PlotSpec {
   std::vector<std::string> metrics = {"success_rate", "endpoint_drift_pct"};
 };
 
+// What the generated README says beyond the tables: prose about what was run (no figures: every
+// figure of a report is computed from the runs), and a comparison of one group column's values
+// against a baseline value, computed from the aggregate (ratios and whether the intervals overlap).
+struct ReportSpec {
+  std::vector<std::string> description;     // paragraphs of the "What was run" section
+  std::string compare_column;               // aggregate column, e.g. camera_set ("" = no comparison)
+  std::string compare_baseline;             // its baseline value, e.g. stereo
+  std::vector<std::string> compare_metrics = {"kitti_t_err_pct", "endpoint_drift_pct", "ate_trans_rmse_m",
+                                              "success_rate"};
+};
+
 struct SweepSpec {
   std::string file = "<built-in>";   // where the spec came from (for messages)
   std::string name = "sweep";
@@ -54,6 +65,7 @@ struct SweepSpec {
   int overlay_every = 0;                  // > 0: `mcvo run --overlays <run>/overlays --overlay-every N`
   std::vector<EvalSpec> evals = {EvalSpec{}};
   PlotSpec plot;
+  ReportSpec report;
   // 1-based line in `file` of each key path read ("scenario", "set[0]", "scenarios[1].file",
   // "cameras[2]", "evals[0].gt", ...), for messages about values that are only checked later.
   std::map<std::string, int> lines;

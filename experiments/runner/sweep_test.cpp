@@ -187,6 +187,26 @@ TEST(SweepFile, MistakesNameFileLineAndKey) {
   test::expect_input_error([&] { load_sweep(f); }, {"s.yaml:2", "lighting[2]", "twice"});
   write_text(f, "scenario: x.yaml\nseed: [1, 1]\n");
   test::expect_input_error([&] { load_sweep(f); }, {"s.yaml:2", "seed[1]", "twice"});
+  write_text(f, "scenario: x.yaml\nreport:\n  compare: {column: camera_set, metrics: [kitti_t_err_pct]}\n");
+  test::expect_input_error([&] { load_sweep(f); }, {"s.yaml", "report.compare.baseline"});
+  write_text(f, "scenario: x.yaml\nreport:\n  compare: {column: camera_set, baseline: stereo, metrics: [rtf]}\n");
+  test::expect_input_error([&] { load_sweep(f); }, {"s.yaml", "report.compare.metrics", "rtf"});
+  write_text(f, "scenario: x.yaml\nreport:\n  compare: {column: seed, baseline: \"1\"}\n");
+  test::expect_input_error([&] { load_sweep(f); }, {"s.yaml:3", "report.compare.column"});
+  write_text(f, "scenario: x.yaml\nreport:\n  reading: [text]\n");
+  test::expect_input_error([&] { load_sweep(f); }, {"s.yaml:3", "report.reading"});
+}
+
+TEST(SweepFile, ReportSectionIsRead) {
+  TempDir tmp;
+  const auto f = (tmp.path() / "s.yaml").string();
+  write_text(f, "scenario: x.yaml\nreport:\n  description: [one, two]\n"
+                "  compare: {column: num_cameras, baseline: \"2\", metrics: [success_rate]}\n");
+  const SweepSpec s = load_sweep(f);
+  EXPECT_EQ(s.report.description, (std::vector<std::string>{"one", "two"}));
+  EXPECT_EQ(s.report.compare_column, "num_cameras");
+  EXPECT_EQ(s.report.compare_baseline, "2");
+  EXPECT_EQ(s.report.compare_metrics, std::vector<std::string>{"success_rate"});
 }
 
 // A stand-in for loading a scenario: a 2-camera rig without mocap; "rig.bogus=..." is an unknown
@@ -275,7 +295,18 @@ TEST(SweepFile, ShippedSweepsLoad) {
   const SweepSpec paper = load_sweep((src / "experiments/paper/paper.yaml").string());
   ASSERT_EQ(paper.scenarios.size(), 5u);
   EXPECT_EQ(paper.camera_sets.size(), 2u);
-  EXPECT_EQ(expand_grid(paper).runs.size(), 10u);
+  // Published sweeps run five seeds per cell (mean and 95 % interval in every table).
+  EXPECT_EQ(paper.seeds, (std::vector<int64_t>{1, 2, 3, 4, 5}));
+  EXPECT_EQ(expand_grid(paper).runs.size(), 50u);
+  EXPECT_EQ(paper.report.compare_column, "camera_set");
+  EXPECT_EQ(paper.report.compare_baseline, "stereo");
+  EXPECT_FALSE(paper.report.description.empty());
+  for (const char* f : {"experiments/paper/paper_short.yaml", "experiments/sweeps/cameras.yaml",
+                        "experiments/sweeps/loop500.yaml"}) {
+    const SweepSpec s = load_sweep((src / f).string());
+    EXPECT_EQ(s.seeds.size(), 5u) << f;
+    EXPECT_FALSE(s.report.description.empty()) << f;
+  }
 
   const SweepSpec gmm = load_sweep((src / "experiments/gmm/gmm.yaml").string());
   EXPECT_GE(gmm.evals.size(), 2u);

@@ -10,8 +10,14 @@
 #           resets = 0 for day, 1 otherwise; lighting and seed read from the dataset;
 #           --per-frame gets a two-row table.
 #   gmm:    a fixed JSON.
+#   version --json: the identity of a binary, id "fake $FAKE_MCVO_ID" (default "fake 1"), not recorded in calls.
 set -euo pipefail
 cmd=$1; shift
+if [ "$cmd" = version ]; then
+  id=${FAKE_MCVO_ID:-1}
+  printf '{"id": "fake %s", "commit": "fake%s", "dirty": false, "build_type": "Release", "compiler": "sh", "baseline_isa": "none"}\n' "$id" "$id"
+  exit 0
+fi
 [ -n "${FAKE_MCVO_CALLS:-}" ] && echo "$cmd $*" >> "$FAKE_MCVO_CALLS"
 case "$cmd" in
   render)
