@@ -1,7 +1,7 @@
 // The tracker on rendered city frames: 4-camera rig (surround-2x2, 320x240), 10 m/s at 20 Hz,
 // ground-truth keyframe depths (depth.source = groundtruth), window optimizer off, so that the
 // numbers measure the direct alignment alone. Relative pose keyframe -> frame against the
-// renderer's exact poses: median within 1 cm and 0.05 deg.
+// renderer's exact poses: median and 95th percentile within twice the measured values.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -24,11 +24,14 @@ struct Errors {
   int tracked = 0, frames = 0, keyframes = 0;
 };
 
-double median(std::vector<double> v) {
+// The q-quantile (nearest rank) of v; 1e9 for an empty v, so that a bound on it fails.
+double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 1e9;
   std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
+  const size_t rank = static_cast<size_t>(std::ceil(q * static_cast<double>(v.size())));
+  return v[std::clamp<size_t>(rank, 1, v.size()) - 1];
 }
+double median(const std::vector<double>& v) { return quantile(v, 0.5); }
 
 Errors run(const std::string& lighting, bool active_illumination, double duration_s = 1.5) {
   const Scenario sc = load_scenario(
@@ -75,8 +78,10 @@ Errors run(const std::string& lighting, bool active_illumination, double duratio
     if (std::getenv("MCVO_VO_DEBUG")) std::fprintf(stderr, "frame %zu vs kf frame %d: %.4f m (%.4f %.4f %.4f)\n", k, h, d.translation().norm(), d.translation().x(), d.translation().y(), d.translation().z());
     e.r_deg.push_back(d.rotation_angle() * 180.0 / M_PI);
   }
-  std::printf("vo_integration %s: tracked %d of %d, %d keyframes, median keyframe->frame error %.4f m, %.4f deg\n",
-              lighting.c_str(), e.tracked, e.frames, e.keyframes, median(e.t_m), median(e.r_deg));
+  std::printf("vo_integration %s: tracked %d of %d, %d keyframes, keyframe->frame error median %.4f m, %.4f deg, "
+              "95th percentile %.4f m, %.4f deg\n",
+              lighting.c_str(), e.tracked, e.frames, e.keyframes, median(e.t_m), median(e.r_deg), quantile(e.t_m, 0.95),
+              quantile(e.r_deg, 0.95));
   return e;
 }
 
@@ -85,19 +90,30 @@ Errors run(const std::string& lighting, bool active_illumination, double duratio
 // 2.3 cm / 0.020 deg (the cameras' cos^4 vignetting left to the affine parameters, a quarter of
 // the points on clipped pixels), nir 0.99 m (the pool of light that moves with the rig, modelled
 // as a lamp at each camera centre, held the estimate at zero motion).
-class RelativePoseWithGroundTruthDepth : public ::testing::TestWithParam<std::string> {};
+// Measured at 306e64c (median / 95th percentile): day 4.0 mm / 11.1 mm, 0.0071 / 0.0162 deg; nir
+// 6.4 mm / 17.1 mm, 0.0120 / 0.0221 deg. Bounds: twice those, per lighting.
+struct PoseBounds {
+  std::string lighting;
+  double median_m, median_deg, p95_m, p95_deg;
+};
 
-TEST_P(RelativePoseWithGroundTruthDepth, MedianWithinOneCentimetreAndFiveHundredthsOfADegree) {
-  const std::string lighting = GetParam();
-  const Errors e = run(lighting, lighting == "nir");
+class RelativePoseWithGroundTruthDepth : public ::testing::TestWithParam<PoseBounds> {};
+
+TEST_P(RelativePoseWithGroundTruthDepth, MedianAnd95thPercentileWithinTwiceTheMeasured) {
+  const PoseBounds& b = GetParam();
+  const Errors e = run(b.lighting, b.lighting == "nir");
   EXPECT_EQ(e.tracked, e.frames);
-  ASSERT_GE(e.t_m.size(), 5u);
-  EXPECT_LT(median(e.t_m), 0.01);
-  EXPECT_LT(median(e.r_deg), 0.05);
+  ASSERT_GE(e.t_m.size(), 20u);  // 30 frames, half of them keyframes: 15 tracked against one
+  EXPECT_LT(median(e.t_m), b.median_m);
+  EXPECT_LT(median(e.r_deg), b.median_deg);
+  EXPECT_LT(quantile(e.t_m, 0.95), b.p95_m);
+  EXPECT_LT(quantile(e.r_deg, 0.95), b.p95_deg);
 }
 
-INSTANTIATE_TEST_SUITE_P(Lighting, RelativePoseWithGroundTruthDepth, ::testing::Values("day", "nir"),
-                         [](const auto& info) { return info.param; });
+INSTANTIATE_TEST_SUITE_P(Lighting, RelativePoseWithGroundTruthDepth,
+                         ::testing::Values(PoseBounds{"day", 0.008, 0.015, 0.022, 0.032},
+                                           PoseBounds{"nir", 0.013, 0.024, 0.034, 0.044}),
+                         [](const auto& info) { return info.param.lighting; });
 
 // Stereo depth initialisation (the system's path: candidates, then the partner match) on rendered
 // city frames against the renderer's exact depth, every camera with a partner, a few frames of
@@ -144,12 +160,14 @@ StereoFigures stereo_on_rendered(const std::string& lighting) {
   return fig;
 }
 
-class StereoOnRendered : public ::testing::TestWithParam<std::tuple<std::string, double, double>> {};
+class StereoOnRendered
+    : public ::testing::TestWithParam<std::tuple<std::string, double, double, double>> {};
 
 TEST_P(StereoOnRendered, InverseDepthAgainstGroundTruth) {
-  const auto& [lighting, min_within5, max_outliers] = GetParam();
+  const auto& [lighting, min_accepted, min_within5, max_outliers] = GetParam();
   const StereoFigures f = stereo_on_rendered(lighting);
-  ASSERT_GT(f.accepted, 100);
+  ASSERT_GT(f.candidates, 3000);  // measured 3,751-4,163: 16 camera images of about 240 points
+  EXPECT_GE(static_cast<double>(f.accepted) / f.candidates, min_accepted);
   EXPECT_GE(static_cast<double>(f.within5) / f.accepted, min_within5);
   EXPECT_LE(static_cast<double>(f.outliers) / f.accepted, max_outliers);
 }
@@ -158,11 +176,13 @@ INSTANTIATE_TEST_SUITE_P(Lighting, StereoOnRendered,
                          // Measured (4 frames x 4 cameras, 320x240) after candidates left clipped
                          // pixels alone: day 75.9 % accepted, 83.1 % within 5 %, 1.9 % outliers; nir
                          // 43.7 %, 82.7 %, 0.7 %; unlit 50.3 %, 74.8 %, 1.7 % (at the commit that added
-                         // the test: 84.9 / 2.4, 86.5 / 0.3, 78.1 / 1.1). Thresholds: about 10 points
-                         // below the share within 5 %, about twice the outlier rate.
-                         ::testing::Values(std::make_tuple(std::string("day"), 0.73, 0.04),
-                                           std::make_tuple(std::string("nir"), 0.73, 0.015),
-                                           std::make_tuple(std::string("unlit"), 0.65, 0.035)),
+                         // the test: 84.9 / 2.4, 86.5 / 0.3, 78.1 / 1.1). Thresholds: about 15 points
+                         // below the accepted share (the same at 306e64c: 3159 of 4163, 1655 of
+                         // 3788, 1888 of 3751), about 10 points below the share within 5 %, about
+                         // twice the outlier rate.
+                         ::testing::Values(std::make_tuple(std::string("day"), 0.60, 0.73, 0.04),
+                                           std::make_tuple(std::string("nir"), 0.30, 0.73, 0.015),
+                                           std::make_tuple(std::string("unlit"), 0.35, 0.65, 0.035)),
                          [](const auto& info) { return std::get<0>(info.param); });
 
 }  // namespace
