@@ -168,9 +168,22 @@ TEST(VoSystem, InlineMapperRunsRepeatAndTrack) {
   EXPECT_LT(et[et.size() / 2], 0.02);
 }
 
+// The mapper in its own thread: every frame tracked and frame-to-frame motion as accurate as
+// inline (median under 2 cm, as InlineMapperRunsRepeatAndTrack; drive_with_mapper checks that
+// the mapper ran). Its timing may differ run to run, so no bit-identity here.
 TEST(VoSystem, ThreadedMapperTracks) {
-  const auto a = drive_with_mapper(true, 8);
-  for (size_t k = 0; k < a.size(); ++k) EXPECT_TRUE(a[k].has_pose) << "frame " << k << ": " << a[k].failure;
+  const int n = 10;
+  const auto a = drive_with_mapper(true, n);
+  ASSERT_EQ(a.size(), static_cast<size_t>(n));
+  const Rig rig = small_rig("stereo");
+  SyntheticStream truth(rig, make_box_scene(6), n, 10.0, 8.0);
+  std::vector<double> et;
+  for (size_t k = 0; k < a.size(); ++k) {
+    ASSERT_TRUE(a[k].has_pose) << "frame " << k << ": " << a[k].failure;
+    if (k > 0) et.push_back(rel_err_t(truth.pose(k - 1), truth.pose(k), a[k - 1].T_world_body, a[k].T_world_body));
+  }
+  std::sort(et.begin(), et.end());
+  EXPECT_LT(et[et.size() / 2], 0.02);
 }
 
 }  // namespace
