@@ -8,12 +8,14 @@
 2. `mcvo gmm` (K=4) with the paper's initialisation and with kmeans++ on the training
    sequence's per-frame table, scoring the held-out one: gmm.csv.
 3. The association difference on the mocap reference (nearest minus interp): assoc.csv.
-Writes OUT/study.md with both tables; the written reading goes in OUT/README.md by hand.
+Writes OUT/README.md: what was run, the binary that ran it (from the sweep's sweep.json, as
+`mcvo --version` names it), both tables; every figure in it is computed, none typed by hand.
 
   /usr/bin/python3 experiments/gmm/study.py --mcvo build/experiments/mcvo --out results/gmm --jobs 2
 """
 import argparse
 import csv
+import datetime
 import json
 import os
 import subprocess
@@ -137,9 +139,30 @@ def main():
         assoc_header += [m + "_nearest", m + "_interp", m + "_diff"]
     write_csv(os.path.join(a.out, "assoc.csv"), assoc_header, assoc_rows)
 
-    with open(os.path.join(a.out, "study.md.tmp"), "w") as f:
-        f.write("# Indicator study: tables\n\nMade by `/usr/bin/python3 experiments/gmm/study.py --out "
-                f"{a.out}`; runs in `{sweep_out}/` (summary.csv, aggregate.csv).\n\n")
+    binary = {}
+    try:
+        with open(os.path.join(sweep_out, "sweep.json")) as f:
+            binary = json.load(f).get("binary", {}) or {}
+    except (OSError, ValueError):
+        pass
+    src = binary.get("commit", "unknown")
+    if binary.get("dirty"):
+        src += "-dirty." + binary.get("diff_hash", "")
+    now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    with open(os.path.join(a.out, "README.md.tmp"), "w") as f:
+        f.write("# Indicator study: does the VO's number of observations predict its error?\n\n"
+                f"Made by `/usr/bin/python3 experiments/gmm/study.py --mcvo MCVO --out {a.out}` on {now} with the "
+                f"binary `{src}` ({binary.get('build_type', '?')}, {binary.get('compiler', '?')}, baseline ISA "
+                f"{binary.get('baseline_isa', '?')}; recorded in every run.json, job.json and eval JSON of the sweep). "
+                f"Runs in `{sweep_out}/` (its README.md, summary.csv, aggregate.csv).\n\n"
+                "After the SVO evaluation that fitted a Gaussian mixture to the VO's own indicators joined with "
+                "motion-capture errors: per lighting, the VO runs on two sequences of the sweep "
+                f"(`{os.path.relpath(a.sweep)}`), the first seed to train on and the second held out (each seed is "
+                "another city and other noise), with the full rig and with the front stereo pair. A GMM with K = 4 "
+                "over (number of observations, position error, rotation error) per frame is fitted by EM on the "
+                "training seed with the paper's initialisation and with k-means++, and the held-out seed is "
+                "scored. Then the same runs against the dataset's mocap.tum with nearest and with interpolating "
+                "association.\n\n")
         f.write(f"## GMM, K = 4: train on seed {seeds[0] if seeds else '?'}, score seed "
                 f"{seeds[1] if len(seeds) > 1 else '?'} (gmm.csv)\n\n")
         f.write(md_table(gmm_header, gmm_rows))
@@ -148,8 +171,8 @@ def main():
         idx = [assoc_header.index(c) for c in short]
         f.write("\n## Association against mocap.tum: nearest minus interp (assoc.csv)\n\n")
         f.write(md_table(short, [[r[k] for k in idx] for r in assoc_rows]))
-    os.replace(os.path.join(a.out, "study.md.tmp"), os.path.join(a.out, "study.md"))
-    print("study: wrote", os.path.join(a.out, "study.md"))
+    os.replace(os.path.join(a.out, "README.md.tmp"), os.path.join(a.out, "README.md"))
+    print("study: wrote", os.path.join(a.out, "README.md"))
     return 0
 
 
