@@ -58,6 +58,12 @@ class ConfigReader {
             size_t min_size = 0, size_t max_size = std::numeric_limits<size_t>::max(),
             double lo = -kInf, double hi = kInf);
 
+  // Records a key that is read by hand (lists of maps, lists of strings) in the key docs.
+  void document(const std::string& key, const std::string& type, const std::string& default_value,
+                const std::string& range, const std::string& meaning) {
+    record(key, type, default_value, range, meaning);
+  }
+  bool documenting() const { return docs_ != nullptr; }
   // A reader for a nested map (an absent key gives an empty reader with defaults).
   ConfigReader child(const std::string& key, const std::string& meaning);
   bool has(const std::string& key) const;

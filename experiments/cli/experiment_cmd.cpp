@@ -9,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/config.hpp"
 #include "core/error.hpp"
 #include "experiments/runner/experiments.hpp"
 #include "renderer/settings.hpp"
@@ -57,6 +58,7 @@ void register_experiment_commands(CLI::App& app, CLI::App& bench) {
     int jobs = default_jobs();
     bool retry_failed = false;
     bool force = false;
+    bool print_keys = false;
     std::vector<std::string> set;
     std::string mcvo;
   };
@@ -67,7 +69,8 @@ void register_experiment_commands(CLI::App& app, CLI::App& bench) {
       "subsets in parallel, score, summarise (summary.csv, aggregate.csv, plots, README.md, index.html). "
       "Finished jobs are kept, so rerunning resumes an interrupted sweep.");
   sweep->add_option("sweep", sa->file, "Sweep file")->capture_default_str();
-  sweep->add_option("--out", sa->out, "Results folder (small files only)")->required();
+  sweep->add_option("--out", sa->out, "Results folder (small files only); required");
+  sweep->add_flag("--print-keys", sa->print_keys, "Print every key of a sweep file as a Markdown table and exit");
   sweep->add_option("--work", sa->work, "Folder for datasets and runs (default: <mcvo dir>/work/<sweep name>)");
   sweep->add_option("--jobs,-j", sa->jobs, "Jobs running at once")->capture_default_str()->check(CLI::Range(1, 256));
   sweep->add_flag("--retry-failed", sa->retry_failed, "Rerun jobs that failed in an earlier invocation");
@@ -77,6 +80,11 @@ void register_experiment_commands(CLI::App& app, CLI::App& bench) {
   sweep->add_option("--mcvo", sa->mcvo, "Executable for every step (default: this mcvo)");
   sweep->add_option("--set", sa->set, "Override a key of the sweep file: key=value (YAML value)");
   sweep->callback([sa]() {
+    if (sa->print_keys) {
+      std::cout << markdown_key_table(runner::sweep_key_docs());
+      return;
+    }
+    if (sa->out.empty()) throw InputError("mcvo sweep", 0, "--out", "a results folder (mcvo sweep FILE --out DIR)");
     runner::SweepSpec spec = runner::load_sweep(sa->file, sa->set);
     // Every dataset's scenario as `mcvo render` will load it, before the first job starts.
     runner::validate_sweep(spec, [](const std::string& file, const std::vector<std::string>& set) {

@@ -30,10 +30,22 @@ std::string resolve(const fs::path& base_dir, const std::string& p) {
 
 int node_line(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
 
+std::string list_text(const std::vector<std::string>& values) {
+  std::string t = "[";
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (i) t += ", ";
+    t += values[i];
+  }
+  return t + "]";
+}
+
 // lines (if given) receives the line of the list and of each entry under "<path>" and "<path>[i]".
+// defaults: the value kept when the key is absent (for the key docs).
 std::vector<std::string> read_strings(ConfigReader& r, const std::string& key, const std::string& meaning,
-                                      std::map<std::string, int>* lines = nullptr) {
+                                      std::map<std::string, int>* lines = nullptr,
+                                      const std::vector<std::string>& defaults = {}) {
   std::vector<std::string> out;
+  r.document(key, "list of string", list_text(defaults), "", meaning);
   const YAML::Node n = r.raw(key);  // marks the key used even when it is empty
   if (!n.IsDefined() || n.IsNull()) return out;
   if (!n.IsSequence()) r.fail(key, "a list of " + meaning);
@@ -79,6 +91,38 @@ CameraSet first_n(int n) {
   return c;
 }
 
+// One {name, cameras} entry of `cameras`.
+CameraSet read_camera_set_map(ConfigReader& c) {
+  CameraSet set;
+  set.name = "";
+  c.read("name", set.name, "name of the camera set (used in run ids and tables)");
+  c.document("cameras", "list of int or \"all\"", "", "distinct indices in [0, 15]", "the cameras of this set");
+  if (c.documenting() && !c.node().IsMap()) return set;  // key docs only
+  if (!safe_name(set.name)) c.fail("name", "a name of letters, digits, '_', '-', '.'");
+  const YAML::Node cams = c.raw("cameras");
+  if (cams.IsScalar() && cams.as<std::string>() == "all") {
+    // every camera
+  } else if (cams.IsSequence() && cams.size() > 0) {
+    std::set<int> seen;
+    for (const auto& ci : cams) {
+      int idx = -1;
+      try {
+        idx = ci.as<int>();
+      } catch (const std::exception&) {
+        idx = -1;
+      }
+      if (idx < 0 || idx > 15 || !seen.insert(idx).second) {
+        c.fail("cameras", "distinct camera indices in [0, 15] or \"all\"");
+      }
+      set.cameras.push_back(idx);
+    }
+  } else {
+    c.fail("cameras", "a non-empty list of camera indices or \"all\"");
+  }
+  c.finish();
+  return set;
+}
+
 std::vector<CameraSet> read_camera_sets(ConfigReader& r, const std::string& file, std::map<std::string, int>& lines) {
   std::vector<CameraSet> out;
   const YAML::Node n = r.raw("cameras");
@@ -109,31 +153,7 @@ std::vector<CameraSet> read_camera_sets(ConfigReader& r, const std::string& file
       out.push_back(first_n(count));
     } else if (e.IsMap()) {
       ConfigReader c(e, file, where);
-      CameraSet set;
-      set.name = "";
-      c.read("name", set.name, "name of the camera set (used in run ids and tables)");
-      if (!safe_name(set.name)) c.fail("name", "a name of letters, digits, '_', '-', '.'");
-      const YAML::Node cams = c.raw("cameras");
-      if (cams.IsScalar() && cams.as<std::string>() == "all") {
-        // every camera
-      } else if (cams.IsSequence() && cams.size() > 0) {
-        std::set<int> seen;
-        for (const auto& ci : cams) {
-          int idx = -1;
-          try {
-            idx = ci.as<int>();
-          } catch (const std::exception&) {
-            idx = -1;
-          }
-          if (idx < 0 || idx > 15 || !seen.insert(idx).second) {
-            c.fail("cameras", "distinct camera indices in [0, 15] or \"all\"");
-          }
-          set.cameras.push_back(idx);
-        }
-      } else {
-        c.fail("cameras", "a non-empty list of camera indices or \"all\"");
-      }
-      c.finish();
+      const CameraSet set = read_camera_set_map(c);
       out.push_back(set);
     } else {
       throw InputError(file, e.Mark().line + 1, where, "a camera count, \"all\" or {name, cameras}");
@@ -184,19 +204,53 @@ std::string SweepSpec::check() const {
   return "";
 }
 
-SweepSpec load_sweep(const std::string& path, const std::vector<std::string>& overrides) {
-  YAML::Node root = load_yaml_file(path);
-  if (!overrides.empty()) apply_overrides(root, overrides);
+namespace {
+
+ScenarioVariant read_variant(ConfigReader& v, const fs::path& base, SweepSpec& s) {
+  ScenarioVariant sv;
+  sv.name = "";
+  v.read("name", sv.name, "name of the scenario variant");
+  v.read("file", sv.file, "scenario file of this variant, relative to the sweep file ('' = scenario)");
+  s.lines[v.path("file")] = v.line_of("file");
+  sv.file = resolve(base, sv.file);
+  sv.set = read_assignments(v, "set", "key=value overrides of this variant", &s.lines);
+  if (v.documenting() && !v.node().IsMap()) return sv;  // key docs only
+  if (!safe_name(sv.name)) v.fail("name", "a name of letters, digits, '_', '-', '.'");
+  v.finish();
+  return sv;
+}
+
+EvalSpec read_eval(ConfigReader& e, const YAML::Node& node, SweepSpec& s) {
+  EvalSpec ev;
+  e.read("name", ev.name, "name of the evaluation (file suffix)");
+  e.read("gt", ev.gt, "reference inside the dataset ('' = its ground truth, e.g. mocap.tum)");
+  s.lines[e.path("gt")] = e.line_of("gt") > 0 ? e.line_of("gt") : node_line(node);
+  e.read("align", ev.align, "alignment", {"se3", "sim3", "first", "none"});
+  e.read("assoc", ev.assoc, "timestamp association", {"nearest", "interp"});
+  e.read("plots", ev.plots, "write error plots for every run");
+  e.finish();
+  return ev;
+}
+
+// The whole sweep file; with docs, every key is also recorded (the lists of maps through one
+// empty entry each), for `sweep_key_docs()`.
+SweepSpec read_sweep(YAML::Node root, const std::string& path, std::vector<KeyDoc>* docs) {
   const fs::path base = fs::absolute(fs::path(path)).parent_path();
-  ConfigReader r(root, path);
+  ConfigReader r(root, path, "", docs);
   SweepSpec s;
   s.file = path;
   s.name = fs::path(path).stem().string();
-  r.read("name", s.name, "name of the sweep (titles, default work folder)");
-  r.read("scenario", s.scenario, "base scenario file, relative to this file");
+  r.read("name", s.name, "name of the sweep (titles, default work folder; default: the file's stem)");
+  r.read("scenario", s.scenario, "base scenario file, relative to this file (required)");
   s.lines["scenario"] = r.line_of("scenario");
   s.scenario = resolve(base, s.scenario);
-  s.set = read_assignments(r, "set", "key=value overrides applied to every dataset", &s.lines);
+  s.set = read_assignments(r, "set", "key=value scenario overrides applied to every dataset", &s.lines);
+  r.document("scenarios", "list of maps", "[{name: base}]", "",
+             "scenario variants (keys below), each a dataset axis value");
+  if (docs) {
+    ConfigReader v(YAML::Node(), path, "scenarios[i]", docs);
+    read_variant(v, base, s);
+  }
   if (r.has("scenarios")) {
     const YAML::Node vs = r.raw("scenarios");
     if (!vs.IsSequence() || vs.size() == 0) r.fail("scenarios", "a non-empty list of {name, file, set}");
@@ -204,25 +258,17 @@ SweepSpec load_sweep(const std::string& path, const std::vector<std::string>& ov
     for (size_t i = 0; i < vs.size(); ++i) {
       const std::string where = "scenarios[" + std::to_string(i) + "]";
       ConfigReader v(vs[i], path, where);
-      ScenarioVariant sv;
-      sv.name = "";
       s.lines[where] = node_line(vs[i]);
-      v.read("name", sv.name, "name of the scenario variant");
-      v.read("file", sv.file, "scenario file of this variant, relative to the sweep file ('' = scenario)");
-      s.lines[where + ".file"] = v.line_of("file");
-      sv.file = resolve(base, sv.file);
-      sv.set = read_assignments(v, "set", "key=value overrides of this variant", &s.lines);
-      if (!safe_name(sv.name)) v.fail("name", "a name of letters, digits, '_', '-', '.'");
-      v.finish();
-      s.scenarios.push_back(sv);
+      s.scenarios.push_back(read_variant(v, base, s));
     }
   }
-  s.lightings = read_strings(r, "lighting", "lightings (day|nir|unlit)", &s.lines);
-  s.trajectories = read_strings(r, "trajectory", "trajectory presets", &s.lines);
+  s.lightings = read_strings(r, "lighting", "lightings (day|nir|unlit): a grid axis (empty = the scenario's)", &s.lines);
+  s.trajectories = read_strings(r, "trajectory", "trajectory presets: a grid axis (empty = the scenario's)", &s.lines);
   // A repeated axis value would make two datasets with one id.
   refuse_repeats(r, "lighting", s.lightings, s.lines);
   refuse_repeats(r, "trajectory", s.trajectories, s.lines);
-  const std::vector<std::string> seed_texts = read_strings(r, "seed", "seeds", &s.lines);
+  const std::vector<std::string> seed_texts =
+      read_strings(r, "seed", "seeds (non-negative integers): a grid axis (empty = the scenario's)", &s.lines);
   refuse_repeats(r, "seed", seed_texts, s.lines);
   for (const auto& seed : seed_texts) {
     try {
@@ -234,6 +280,12 @@ SweepSpec load_sweep(const std::string& path, const std::vector<std::string>& ov
       r.fail("seed", "a list of non-negative integers, got '" + seed + "'");
     }
   }
+  r.document("cameras", "list", "[all]", "counts in [1, 16], all, or maps",
+             "camera sets: a count N (the first N cameras), `all`, or {name, cameras} (keys below)");
+  if (docs) {
+    ConfigReader c(YAML::Node(), path, "cameras[i]", docs);
+    read_camera_set_map(c);
+  }
   if (r.has("cameras")) s.camera_sets = read_camera_sets(r, path, s.lines);
   {
     ConfigReader vo = r.child("vo", "options passed to `mcvo run`");
@@ -244,6 +296,11 @@ SweepSpec load_sweep(const std::string& path, const std::vector<std::string>& ov
     vo.read("overlay_every", s.overlay_every, "write point overlays every N-th frame (0 = none)", 0, 1000000);
     vo.finish();
   }
+  r.document("evals", "list of maps", "[{name: gt}]", "", "evaluations of every run (keys below; one by default)");
+  if (docs) {
+    ConfigReader e(YAML::Node(), path, "evals[i]", docs);
+    read_eval(e, YAML::Node(), s);
+  }
   if (r.has("evals")) {
     const YAML::Node es = r.raw("evals");
     if (!es.IsSequence() || es.size() == 0) r.fail("evals", "a non-empty list of {name, gt, align, assoc, plots}");
@@ -252,22 +309,15 @@ SweepSpec load_sweep(const std::string& path, const std::vector<std::string>& ov
       const std::string where = "evals[" + std::to_string(i) + "]";
       ConfigReader e(es[i], path, where);
       s.lines[where] = node_line(es[i]);
-      EvalSpec ev;
-      e.read("name", ev.name, "name of the evaluation (file suffix)");
-      e.read("gt", ev.gt, "reference inside the dataset ('' = its ground truth, e.g. mocap.tum)");
-      s.lines[where + ".gt"] = e.line_of("gt") > 0 ? e.line_of("gt") : node_line(es[i]);
-      e.read("align", ev.align, "alignment", {"se3", "sim3", "first", "none"});
-      e.read("assoc", ev.assoc, "timestamp association", {"nearest", "interp"});
-      e.read("plots", ev.plots, "write error plots for every run");
-      e.finish();
-      s.evals.push_back(ev);
+      s.evals.push_back(read_eval(e, es[i], s));
     }
   }
   {
     ConfigReader p = r.child("plot", "summary plots");
     p.read("x", s.plot.x, "aggregate column on the x axis");
     p.read("group", s.plot.group, "aggregate column giving one line per value");
-    if (p.has("metrics")) s.plot.metrics = read_strings(p, "metrics", "aggregate columns to plot");
+    if (p.has("metrics") || p.documenting())
+      s.plot.metrics = read_strings(p, "metrics", "aggregate columns to plot", nullptr, s.plot.metrics);
     p.finish();
   }
   {
@@ -277,7 +327,8 @@ SweepSpec load_sweep(const std::string& path, const std::vector<std::string>& ov
     c.read("column", s.report.compare_column, "aggregate column to compare along (e.g. camera_set; '' = none)",
            {"", "camera_set", "num_cameras", "lighting", "scenario"});
     c.read("baseline", s.report.compare_baseline, "the column's value the others are compared with");
-    if (c.has("metrics")) s.report.compare_metrics = read_strings(c, "metrics", "metrics to compare");
+    if (c.has("metrics") || c.documenting())
+      s.report.compare_metrics = read_strings(c, "metrics", "metrics to compare", nullptr, s.report.compare_metrics);
     if (!s.report.compare_column.empty() && s.report.compare_baseline.empty())
       c.fail("baseline", "the baseline value of report.compare.column");
     for (const auto& m : s.report.compare_metrics) {
@@ -289,8 +340,23 @@ SweepSpec load_sweep(const std::string& path, const std::vector<std::string>& ov
     rp.finish();
   }
   r.finish();
+  return s;
+}
+
+}  // namespace
+
+SweepSpec load_sweep(const std::string& path, const std::vector<std::string>& overrides) {
+  YAML::Node root = load_yaml_file(path);
+  if (!overrides.empty()) apply_overrides(root, overrides);
+  SweepSpec s = read_sweep(root, path, nullptr);
   if (const auto err = s.check(); !err.empty()) throw InputError(path, 0, "", err);
   return s;
+}
+
+std::vector<KeyDoc> sweep_key_docs() {
+  std::vector<KeyDoc> docs;
+  read_sweep(YAML::Node(), "sweep.yaml", &docs);
+  return docs;
 }
 
 namespace {

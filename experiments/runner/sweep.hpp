@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config.hpp"
 #include "experiments/runner/job_queue.hpp"
 
 namespace mcvo::runner {
@@ -76,6 +77,9 @@ struct SweepSpec {
 // overrides ("key=value", YAML values) are applied to the file first (`mcvo sweep --set`).
 // Unknown keys and bad values throw InputError naming file, line and key.
 SweepSpec load_sweep(const std::string& path, const std::vector<std::string>& overrides = {});
+// Every key of a sweep file with type, default, range and meaning (docs/experiments.md's table,
+// `mcvo sweep --print-keys`); entries of lists of maps appear as `list[i].key`.
+std::vector<KeyDoc> sweep_key_docs();
 
 // What validating a sweep needs to know of one scenario loaded with its overrides.
 struct ScenarioFacts {
