@@ -196,6 +196,12 @@ void run_vo(const RunArgs& a) {
       write_tum((out.path() / ("trajectory_segment" + std::to_string(s) + ".tum")).string(),
                 system.segment_trajectory(s));
   write_file_atomic(out.path() / "frames.csv", vo::frames_csv(sts, rig.size()));
+  // The dataset's own convention, so its community's tools score the run unchanged: KITTI's
+  // poses.txt of the left camera (the dataset's camera 0, whatever --cameras chose), one line per
+  // frame. (EuRoC's convention is the body frame: trajectory.tum already is.)
+  if (reader->format() == "kitti")
+    write_kitti((out.path() / "poses.txt").string(),
+                vo::camera_trajectory_every_frame(sts, reader->rig().cameras[0].T_body_cam));
 
   std::vector<double> track_ms, frame_ms;
   int good = 0, bad = 0, lost = 0, kfs = 0;
@@ -259,6 +265,10 @@ void run_vo(const RunArgs& a) {
       "trajectory.tum holds T_world_body of every tracked (good or bad) frame; lost frames are omitted. "
       "After a reset a new segment starts (frames.csv column segment; trajectory_segment<k>.tum) whose "
       "poses are not continuous with the previous segment.";
+  if (reader->format() == "kitti")
+    j["poses_txt_note"] =
+        "poses.txt (KITTI odometry format) holds the left camera's pose in the first tracked frame's left-camera "
+        "frame, one line per input frame; a lost frame repeats the last pose (the devkit needs every frame).";
   write_file_atomic(out.path() / "run.json", j.dump(2) + "\n");
   out.commit();
   if (overlays) overlays->commit();
@@ -351,7 +361,7 @@ void register_run_commands(CLI::App& app, CLI::App& bench) {
   CLI::App* run = app.add_subcommand("run", "Run the multi-camera VO on a dataset (EuRoC layout or KITTI)");
   run->add_option("dataset", args->dataset, "Dataset folder (mcvo render output, EuRoC or KITTI)")->required();
   run->add_option("--out", args->out,
-                  "Output folder: trajectory.tum, frames.csv, run.json (a new path; see --force)")
+                  "Output folder: trajectory.tum, frames.csv, run.json, poses.txt for a KITTI dataset (a new path; see --force)")
       ->required();
   run->add_flag("--force", args->force, "Replace an earlier `mcvo run` output at --out / --overlays");
   run->add_option("--config", args->config, "vo.yaml with option overrides (experiments/configs/vo.yaml)");
