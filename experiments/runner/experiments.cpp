@@ -290,8 +290,10 @@ std::optional<ReportSection> comparison_section(const SweepSpec& spec, const Tab
       }
     }
     if (t.rows.empty()) continue;
-    std::string line = std::string(metric_label(m)) + ": " + rs.compare_column + " other than " +
-                       rs.compare_baseline + " is " + (higher_is_better ? "higher" : "lower") + " in " +
+    std::string others;
+    for (const auto& v : values) others += (others.empty() ? "" : ", ") + v;
+    std::string line = std::string(metric_label(m)) + ": " + (higher_is_better ? "higher" : "lower") + " with " +
+                       rs.compare_column + " " + others + " than with " + rs.compare_baseline + " in " +
                        std::to_string(better) + " of " + std::to_string(compared) + " comparisons (" +
                        std::to_string(disjoint_better) + " with disjoint 95 % intervals)";
     if (!ratios.empty()) {
@@ -530,8 +532,8 @@ Report sweep_report(const SweepSpec& spec, const SweepResult& res, const SweepRu
                       fixed(res.wall_s, 0) + " s. " + reuse + ": every figure below comes from one binary.");
   if (const std::string isa = renderer_isa_summary(res); !isa.empty()) {
     rep.intro.push_back("Renderer SIMD paths (render.json of the datasets): " + isa +
-                        ". Images differ in about 0.03 % of pixels between Embree's AVX-512 and AVX2 kernels "
-                        "(docs/conventions.md).");
+                        ". Another CPU's Embree kernels move a few edge pixels, and the figures with them "
+                        "(docs/conventions.md, \"Randomness and determinism\").");
   }
   if (!spec.report.description.empty()) {
     ReportSection what;
@@ -559,8 +561,8 @@ Report sweep_report(const SweepSpec& spec, const SweepResult& res, const SweepRu
       table.paragraphs.push_back(
           "Warning: " + std::to_string(degenerate) +
           " run(s) had positions too close to a line to fix the alignment's rotation about it; the evaluation "
-          "took that rotation from elsewhere and flagged it (column `alignment` of summary.csv, "
-          "\"degenerate align.\" above): their rotation errors are not comparable.");
+          "took that rotation from elsewhere and flagged it (column `alignment` of summary.csv, column "
+          "\"degenerate align.\" of the table): their rotation errors are not comparable.");
     }
   }
   rep.sections.push_back(table);

@@ -265,8 +265,8 @@ TEST_F(FakeSweep, ComparisonAndDescriptionAreGeneratedFromTheSpecAndTheRuns) {
   EXPECT_NE(md.find("## What was run\n\nTwo lightings, two seeds, three camera sets."), std::string::npos) << md;
   EXPECT_NE(md.find("## Comparison with num_cameras 2"), std::string::npos) << md;
   // ATE = 1/N in both seeds (no spread): 0.5 against 0.25 (N = 4) and 0.1 (N = 10), per lighting.
-  EXPECT_NE(md.find("ATE m: num_cameras other than 2 is lower in 4 of 4 comparisons (4 with disjoint 95 % "
-                    "intervals); ratio 2-5x."),
+  EXPECT_NE(md.find("ATE m: lower with num_cameras 4, 10 than with 2 in 4 of 4 comparisons (4 with disjoint "
+                    "95 % intervals); ratio 2-5x."),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("| day | 4 | 0.5 ± 0 | 0.25 ± 0 | 2x | disjoint |"), std::string::npos) << md;
