@@ -23,6 +23,9 @@ add_test(NAME experiments.provenance.BuildIdentityTracksCommitAndEdits
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/testdata/provenance_dirty_test.sh)
 add_test(NAME experiments.provenance.DemoLeavesAFreshCloneClean
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/testdata/demo_clean_clone_test.sh)
+add_test(NAME experiments.provenance.KittiReportIsGeneratedFromItsFiles
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/testdata/kitti_report_test.sh)
 set_tests_properties(experiments.provenance.EveryResultNamesTheBinary experiments.provenance.BuildIdentityTracksCommitAndEdits
-                     experiments.provenance.DemoLeavesAFreshCloneClean
+                     experiments.provenance.DemoLeavesAFreshCloneClean experiments.provenance.KittiReportIsGeneratedFromItsFiles
   PROPERTIES ENVIRONMENT "MCVO=$<TARGET_FILE:mcvo>;SRC=${PROJECT_SOURCE_DIR};CMAKE=${CMAKE_COMMAND}" TIMEOUT 300)
+set_tests_properties(experiments.provenance.KittiReportIsGeneratedFromItsFiles PROPERTIES SKIP_RETURN_CODE 77)
