@@ -32,6 +32,7 @@ LocalMapper::LocalMapper(const Rig& rig, const VoOptions& options, StepHook befo
   wo.gradient_c = options.photometric.gradient_c;
   wo.outlier_threshold = options.photometric.outlier_threshold;
   wo.max_points_per_camera = options.mapper.max_points_per_camera;
+  wo.solver = options.mapper.solver;
   wo.use_exposure = options.photometric.use_exposure;
   wo.active_illumination = options.photometric.active_illumination;
   wo.white_level = options.photometric.white_level;
@@ -64,6 +65,11 @@ bool LocalMapper::optimizer_available() const {
 int LocalMapper::runs() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return runs_;
+}
+
+int LocalMapper::dropped() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return dropped_;
 }
 
 double LocalMapper::total_ms() const {
@@ -201,6 +207,17 @@ void LocalMapper::enqueue(Job job) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     rethrow_worker_error();
+    // The latest keyframe wins: a pending keyframe is replaced by the new one; a reset makes
+    // everything pending before it moot. So the queue never holds more than a reset and one
+    // keyframe, and the caller never waits.
+    for (auto it = queue_.begin(); it != queue_.end();) {
+      if (job.reset || !it->reset) {
+        if (!it->reset) ++dropped_;
+        it = queue_.erase(it);
+      } else {
+        ++it;
+      }
+    }
     queue_.push_back(std::move(job));
   }
   cv_.notify_all();

@@ -9,6 +9,11 @@
 // its own thread, the first exception stops the worker (queued keyframes are dropped) and is
 // rethrown, as the original exception, by every later call of add_keyframe, reset, wait and
 // latest, so the caller sees it at the next frame or at the latest in finish().
+//
+// Threaded, the caller never waits for a window step: the queue holds at most one pending
+// keyframe (besides the one being optimised) and the latest keyframe wins. A keyframe that
+// arrives while another is still pending replaces it (the older one never enters the window:
+// dropped(), its points keep their stereo depths); a reset drops everything pending before it.
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
@@ -61,6 +66,8 @@ class LocalMapper {
   bool optimizer_available() const;
   int runs() const;
   double total_ms() const;
+  // Keyframes dropped from the threaded queue because a newer one arrived before their step began.
+  int dropped() const;
   // Window points whose keyframe index the mapper remembers (for the rho it returns). Bounded by
   // the points of the window's keyframes: entries leave with their keyframe. Threaded: call after
   // wait() (the worker owns this state while it runs).
@@ -89,6 +96,7 @@ class LocalMapper {
   std::thread thread_;
   MapperUpdate latest_;
   int runs_ = 0;
+  int dropped_ = 0;
   double total_ms_ = 0;
   std::exception_ptr worker_error_;  // first exception of the worker; it stopped then
 };

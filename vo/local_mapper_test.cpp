@@ -2,9 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "vo/synthetic.hpp"
@@ -64,6 +69,7 @@ TEST(LocalMapper, ThreadedWorkerExceptionIsRethrownByWaitNotTerminating) {
   ASSERT_GE(kfs.size(), 3u);
   LocalMapper mapper(stereo_rig(), mapper_options(true, 4), fail_at(kfs[1].id));
   mapper.add_keyframe(kfs[0]);
+  mapper.wait();  // else kfs[1] may replace kfs[0] in the queue (the latest keyframe wins)
   mapper.add_keyframe(kfs[1]);
   try {
     mapper.wait();
@@ -80,13 +86,15 @@ TEST(LocalMapper, ThreadedWorkerExceptionIsRethrownByWaitNotTerminating) {
 TEST(LocalMapper, ThreadedWorkerErrorStaysAndDropsTheQueue) {
   const auto& kfs = keyframes();
   ASSERT_GE(kfs.size(), 3u);
-  int steps = 0;
+  std::atomic<int> steps{0};
   LocalMapper mapper(stereo_rig(), mapper_options(true, 4), [&steps, first = kfs[0].id](const Keyframe& kf) {
     ++steps;
     if (kf.id == first) throw std::runtime_error("injected");
   });
   // Queued behind the failing step: must be dropped, and wait() must not hang on them.
   mapper.add_keyframe(kfs[0]);
+  // Once its step has begun (else kfs[1] would replace it in the queue: the latest keyframe wins).
+  while (steps.load() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   try {
     mapper.add_keyframe(kfs[1]);
     mapper.add_keyframe(kfs[2]);
@@ -142,12 +150,48 @@ TEST(LocalMapper, RemembersOnlyThePointsOfTheWindowsKeyframes) {
 TEST(LocalMapper, RunsAndTotalTimeCountFinishedSteps) {
   const auto& kfs = keyframes();
   LocalMapper mapper(stereo_rig(), mapper_options(true, 3));
-  for (size_t k = 0; k < 4; ++k) mapper.add_keyframe(kfs[k]);
-  mapper.wait();
+  for (size_t k = 0; k < 4; ++k) {
+    mapper.add_keyframe(kfs[k]);
+    mapper.wait();  // one at a time: none is replaced in the queue
+  }
+  EXPECT_EQ(mapper.dropped(), 0);
   if (mapper.optimizer_available()) {
     EXPECT_EQ(mapper.runs(), 4);
     EXPECT_GT(mapper.total_ms(), 0.0);
   }
+}
+
+// Threaded, keyframes arriving while a step runs: add_keyframe returns without waiting for the
+// step (here the step is held until all are queued: a waiting add_keyframe would hang), the queue
+// keeps only the latest pending keyframe, and that one is optimised next.
+TEST(LocalMapper, ThreadedQueueKeepsTheLatestKeyframe) {
+  const auto& kfs = keyframes();
+  ASSERT_GE(kfs.size(), 6u);
+  std::vector<int> stepped;
+  std::mutex m;
+  std::condition_variable cv;
+  bool entered = false, release = false;
+  LocalMapper mapper(stereo_rig(), mapper_options(true, 4), [&](const Keyframe& kf) {
+    std::unique_lock<std::mutex> lock(m);
+    stepped.push_back(kf.id);
+    entered = true;
+    cv.notify_all();
+    cv.wait(lock, [&] { return release; });
+  });
+  mapper.add_keyframe(kfs[0]);
+  {
+    std::unique_lock<std::mutex> lock(m);
+    cv.wait(lock, [&] { return entered; });
+  }
+  for (size_t k = 1; k < 6; ++k) mapper.add_keyframe(kfs[k]);  // the step of kfs[0] is still running
+  {
+    std::lock_guard<std::mutex> lock(m);
+    release = true;
+  }
+  cv.notify_all();
+  mapper.wait();
+  EXPECT_EQ(stepped, (std::vector<int>{kfs[0].id, kfs[5].id}));
+  EXPECT_EQ(mapper.dropped(), 4);
 }
 
 }  // namespace

@@ -48,7 +48,8 @@ static cv::Mat half(const cv::Mat& im) {
   return out;
 }
 
-CameraPyramid build_pyramid(const cv::Mat& image32f, const Camera& camera, int levels, double exposure_s) {
+CameraPyramid build_pyramid(const cv::Mat& image32f, const Camera& camera, int levels, double exposure_s,
+                            bool gradients) {
   if (image32f.type() != CV_32F) throw std::invalid_argument("build_pyramid: expected CV_32F");
   CameraPyramid p;
   p.exposure_s = exposure_s;
@@ -58,18 +59,23 @@ CameraPyramid build_pyramid(const cv::Mat& image32f, const Camera& camera, int l
       if (cur.cols / 2 < 8 || cur.rows / 2 < 8) break;
       cur = half(cur);
     }
-    cv::Mat gx, gy;
-    image_gradients(cur, &gx, &gy);
     p.image.push_back(cur);
-    p.grad_x.push_back(gx);
-    p.grad_y.push_back(gy);
     p.camera.push_back(camera.scaled(l));
   }
+  if (gradients) add_gradients(&p);
   return p;
 }
 
-CameraPyramid build_pyramid(const Image8& image, const Camera& camera, int levels, double exposure_s) {
-  return build_pyramid(to_float_mat(image), camera, levels, exposure_s);
+void add_gradients(CameraPyramid* p) {
+  if (p->grad_x.size() == p->image.size() && p->grad_y.size() == p->image.size()) return;
+  p->grad_x.assign(p->image.size(), cv::Mat());
+  p->grad_y.assign(p->image.size(), cv::Mat());
+  for (size_t l = 0; l < p->image.size(); ++l) image_gradients(p->image[l], &p->grad_x[l], &p->grad_y[l]);
+}
+
+CameraPyramid build_pyramid(const Image8& image, const Camera& camera, int levels, double exposure_s,
+                            bool gradients) {
+  return build_pyramid(to_float_mat(image), camera, levels, exposure_s, gradients);
 }
 
 PhotometricModel::PhotometricModel(const Rig& rig, int levels) {
@@ -108,7 +114,7 @@ cv::Mat PhotometricModel::linearise(int cam, const Image8& image) const {
 }
 
 FramePyramids build_frame_pyramids(const MultiFrame& frame, const Rig& rig, int levels,
-                                   const PhotometricModel* photometric) {
+                                   const PhotometricModel* photometric, bool gradients) {
   if (static_cast<int>(frame.cameras.size()) != rig.size())
     throw std::invalid_argument("multi-frame has " + std::to_string(frame.cameras.size()) +
                                 " images for a rig of " + std::to_string(rig.size()));
@@ -123,10 +129,10 @@ FramePyramids build_frame_pyramids(const MultiFrame& frame, const Rig& rig, int 
                                   ", the rig says " + std::to_string(cam.width()) + "x" +
                                   std::to_string(cam.height()));
     if (photometric) {
-      f.cams.push_back(build_pyramid(photometric->linearise(i, ci.image), cam, levels, ci.exposure_s));
+      f.cams.push_back(build_pyramid(photometric->linearise(i, ci.image), cam, levels, ci.exposure_s, gradients));
       f.cams.back().vignetting = photometric->vignetting(i);
     } else {
-      f.cams.push_back(build_pyramid(ci.image, cam, levels, ci.exposure_s));
+      f.cams.push_back(build_pyramid(ci.image, cam, levels, ci.exposure_s, gradients));
     }
   }
   return f;

@@ -26,9 +26,15 @@ struct CameraPyramid {
   int levels() const { return static_cast<int>(image.size()); }
 };
 
-// A level is only built while both sides stay >= 8 pixels.
-CameraPyramid build_pyramid(const Image8& image, const Camera& camera, int levels, double exposure_s = 0.0);
-CameraPyramid build_pyramid(const cv::Mat& image32f, const Camera& camera, int levels, double exposure_s = 0.0);
+// A level is only built while both sides stay >= 8 pixels. gradients = false leaves grad_x /
+// grad_y empty (the tracker samples the image's own interpolant; only point selection on a new
+// keyframe needs them: add_gradients then).
+CameraPyramid build_pyramid(const Image8& image, const Camera& camera, int levels, double exposure_s = 0.0,
+                            bool gradients = true);
+CameraPyramid build_pyramid(const cv::Mat& image32f, const Camera& camera, int levels, double exposure_s = 0.0,
+                            bool gradients = true);
+// Fills grad_x / grad_y of every level if they are missing.
+void add_gradients(CameraPyramid* pyramid);
 
 // Central differences (one-sided at the border).
 void image_gradients(const cv::Mat& image, cv::Mat* gx, cv::Mat* gy);
@@ -66,6 +72,6 @@ class PhotometricModel {
 
 // photometric: optional (nullptr: the raw 8-bit values, no vignetting maps).
 FramePyramids build_frame_pyramids(const MultiFrame& frame, const Rig& rig, int levels,
-                                   const PhotometricModel* photometric = nullptr);
+                                   const PhotometricModel* photometric = nullptr, bool gradients = true);
 
 }  // namespace mcvo::vo

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <time.h>
+
 #include "core/tracking_contract.hpp"
 #include "vo/depth_init.hpp"
 #include "vo/local_mapper.hpp"
@@ -16,6 +18,13 @@ namespace {
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// CPU time of the calling thread (ms): what tracking costs whatever else the machine runs.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
 // T^s for a rigid motion (s >= 0), through the tangent space.
@@ -61,6 +70,8 @@ VoSystem::~VoSystem() = default;
 bool VoSystem::mapper_optimizer_available() const { return mapper_->optimizer_available(); }
 double VoSystem::mapper_total_ms() const { return mapper_->total_ms(); }
 int VoSystem::mapper_runs() const { return mapper_->runs(); }
+int VoSystem::mapper_dropped() const { return mapper_->dropped(); }
+std::vector<long> VoSystem::tracker_evaluations() const { return tracker_->evaluations(); }
 
 void VoSystem::finish() {
   mapper_->wait();
@@ -123,6 +134,7 @@ bool VoSystem::make_keyframe(const MultiFrame& frame, FramePyramids pyr, const S
   const bool gt = options_.depth.source == "groundtruth";
   for (int c = 0; c < rig_.size(); ++c) {
     const Camera& cam = rig_.cameras[c].camera;
+    add_gradients(&kf->pyramids.cams[c]);
     const auto cands = select_candidates(kf->pyramids.cams[c], options_.selection);
     std::vector<Vec2> px;
     px.reserve(cands.size());
@@ -185,10 +197,12 @@ void VoSystem::lose(FrameStatus* st, const std::string& why) {
 
 FrameStatus VoSystem::process(const MultiFrame& frame) {
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = thread_cpu_ms();
   FrameStatus st;
   st.t_ns = frame.t_ns;
   apply_mapper_updates();
-  FramePyramids pyr = build_frame_pyramids(frame, rig_, pyramid_levels_, &photometric_);
+  // Without gradients: only a new keyframe's point selection needs them (make_keyframe adds them).
+  FramePyramids pyr = build_frame_pyramids(frame, rig_, pyramid_levels_, &photometric_, false);
 
   if (!reference_) {
     // (Re)initialise from stereo: a new segment starting where the last one ended. Stage as in
@@ -202,6 +216,7 @@ FrameStatus VoSystem::process(const MultiFrame& frame) {
       }
     std::vector<AffineAB> aff(rig_.size());
     st.track_ms = ms_since(t0);
+    st.track_cpu_ms = thread_cpu_ms() - cpu0;
     if (make_keyframe(frame, std::move(pyr), T_wb, aff, &st)) {
       ++segment_;
       lost_ = false;
@@ -279,6 +294,7 @@ FrameStatus VoSystem::process(const MultiFrame& frame) {
       }
     }
     st.track_ms = ms_since(t0);
+    st.track_cpu_ms = thread_cpu_ms() - cpu0;
     if (!res.ok) {
       lose(&st, res.failure);
     } else {

@@ -31,6 +31,7 @@ struct FrameStatus {
   int tracked_against = -1;      // keyframe this frame's pose was tracked against (-1: none)
   bool is_keyframe = false;
   double track_ms = 0;           // tracking incl. pyramids and hypotheses (not keyframe creation)
+  double track_cpu_ms = 0;       // the same on this thread's CPU clock (unaffected by other processes)
   double frame_ms = 0;           // everything for this frame incl. keyframe creation and inline mapping
   int segment = -1;              // trajectory segment (increments at every (re)initialisation)
   int resets = 0;                // resets so far
@@ -73,6 +74,10 @@ class VoSystem {
   bool mapper_optimizer_available() const;
   double mapper_total_ms() const;
   int mapper_runs() const;
+  // Keyframes the threaded mapper's queue dropped for a newer one (0 inline).
+  int mapper_dropped() const;
+  // The tracker's energy evaluations so far, per pyramid level (benchmarks: where the time goes).
+  std::vector<long> tracker_evaluations() const;
 
  private:
   bool make_keyframe(const MultiFrame& frame, FramePyramids pyr, const SE3& T_world_body,

@@ -198,10 +198,249 @@ void Tracker::set_reference(const Keyframe& kf) {
       }
     }
   }
+  // Row-major order of the host pixels: the target reads then sweep the image rows in order (the
+  // motion between frames is small), which the caches and prefetchers reward.
+  for (int l = 0; l < nlev; ++l)
+    for (int c = 0; c < ncam; ++c)
+      std::stable_sort(levels_[l][c].begin(), levels_[l][c].end(), [](const RefPoint& a, const RefPoint& b) {
+        const long ra = std::lround(a.u.y()), rb = std::lround(b.u.y());
+        return ra != rb ? ra < rb : a.u.x() < b.u.x();
+      });
+  // Pack for the fast path.
+  packed_.assign(nlev, std::vector<Packed>(ncam));
+  for (int l = 0; l < nlev; ++l)
+    for (int c = 0; c < ncam; ++c) {
+      const SE3& T_bc = rig_.cameras[c].T_body_cam;
+      const Mat3 R_bc = T_bc.rotation();
+      Packed& pk = packed_[l][c];
+      const auto& pts = levels_[l][c];
+      pk.geo.resize(4 * pts.size());
+      pk.host.resize(8 * pts.size());
+      pk.u.resize(2 * pts.size());
+      pk.index.resize(pts.size());
+      if (!lamps_[c].empty()) pk.lamp.resize(4 * pts.size());
+      for (size_t i = 0; i < pts.size(); ++i) {
+        const RefPoint& p = pts[i];
+        const Vec3 P = R_bc * p.bearing + T_bc.translation() * p.rho;
+        for (int d = 0; d < 3; ++d) pk.geo[4 * i + d] = P[d];
+        pk.geo[4 * i + 3] = p.rho;
+        for (int k = 0; k < kPatternSize; ++k) pk.host[8 * i + k] = p.host[k];
+        pk.u[2 * i] = static_cast<float>(p.u.x());
+        pk.u[2 * i + 1] = static_cast<float>(p.u.y());
+        pk.index[i] = p.index;
+        if (!pk.lamp.empty()) {
+          const Vec3 n = R_bc * p.normal;
+          for (int d = 0; d < 3; ++d) pk.lamp[4 * i + d] = n[d];
+          pk.lamp[4 * i + 3] = p.host_irradiance;
+        }
+      }
+    }
+  if (static_cast<int>(evaluations_.size()) < nlev) evaluations_.resize(nlev, 0);
+  // Scales of the convergence test: the largest focal length per level, the mean inverse distance.
+  focal_.assign(nlev, 0.0);
+  for (int l = 0; l < nlev; ++l)
+    for (int c = 0; c < ncam; ++c) {
+      const Vec4 k = kf.pyramids.cams[c].camera[l].intrinsics();
+      focal_[l] = std::max(focal_[l], std::max(k[0], k[1]));
+    }
+  double rs = 0;
+  int rn = 0;
+  for (int c = 0; c < ncam && nlev > 0; ++c)
+    for (const RefPoint& p : levels_[0][c]) {
+      rs += p.rho;
+      ++rn;
+    }
+  rho_mean_ = rn > 0 ? rs / rn : 0.0;
+}
+
+// The fast path. Per point, in double: the projection and its derivatives by the pose (2x6), and
+// the light factor s with its derivative (active illumination). Per pattern pixel, in float: one
+// set of bilinear weights (the pattern offsets are whole pixels, so every pattern pixel, and the
+// vignetting map at the same coordinates, shares the fractional part), the residual, and the
+// Jacobian written as
+//   d r_k / d pose = A_k du + B_k dv + C_k ds,   d r_k / d(a, b) = (E_k, F_k)
+// with du, dv the rows of d uv / d pose and ds = d s / d pose (the same for all eight pixels).
+// The point's eight residuals then enter H as D^T M D with the 5x5 moment M = sum w z z^T,
+// z = (A, B, C, E, F): one 5x5 accumulation per pixel instead of an 8x8 one.
+void Tracker::evaluate_packed(int level, int c, const FramePyramids& target, const TrackState& s, double cutoff,
+                              bool build, Accum* acc, Eigen::Matrix<double, 8, 8>* Hc,
+                              Eigen::Matrix<double, 8, 1>* bc, std::vector<bool>* outlier,
+                              std::vector<Vec2>* uv_out) const {
+  const CameraPyramid& tp = target.cams[c];
+  const Camera& cam = tp.camera[level];
+  const cv::Mat& im = tp.image[level];
+  const TargetPhotometry ph = photometry(c, tp, level);
+  const cv::Mat* vmap = ph.vignetting;
+  const Packed& pk = packed_[level][c];
+  const int n = static_cast<int>(pk.geo.size() / 4);
+  const float k_huber = static_cast<float>(photo_.huber);
+  const float c2 = static_cast<float>(photo_.gradient_c * photo_.gradient_c);
+  const double outlier_energy = kPatternSize * huber_energy(cutoff, photo_.huber);
+  const double cut_ss = kPatternSize * cutoff * cutoff;
+  const bool active = ph.active_illumination;
+  const bool lamp_model = active && ph.lamps && !ph.lamps->empty();
+  const Mat3 R_th = s.T_target_host.rotation();
+  const Vec3 t_th = s.T_target_host.translation();
+  const Mat3 R_cb = T_cam_body_[c].rotation();
+  const Vec3 t_cb = T_cam_body_[c].translation();
+  const Mat3 R = R_cb * R_th;
+  const Vec3 t = R_cb * t_th + t_cb;
+  const double gain = ph.exposure_ratio * std::exp(s.affine[c].x());
+  const double b_t = s.affine[c].y();
+  const float white = static_cast<float>(std::min(ph.white_level, 1e30));
+  const size_t stride = im.step1();
+  const size_t vstride = vmap ? vmap->step1() : 0;
+  int off[kPatternSize], voff[kPatternSize];
+  for (int k = 0; k < kPatternSize; ++k) {
+    off[k] = kPattern[k][1] * static_cast<int>(stride) + kPattern[k][0];
+    voff[k] = kPattern[k][1] * static_cast<int>(vstride) + kPattern[k][0];
+  }
+  const bool level0 = level == 0;
+  const Vec3 t_rf = R_cb * t_th + t_cb;
+  for (int i = 0; i < n; ++i) {
+    const double* g = &pk.geo[4 * i];
+    const Vec3 P(g[0], g[1], g[2]);
+    const double rho = g[3];
+    const Vec3 X = R * P + t * rho;
+    Vec2 uv;
+    Mat23 d_uv_d_X;
+    if (!cam.project(X, &uv, build ? &d_uv_d_X : nullptr)) continue;
+    if (!std::isfinite(uv.x()) || !std::isfinite(uv.y())) continue;
+    const double fu = std::floor(uv.x()), fv = std::floor(uv.y());
+    // The pattern's 2x2 supports must lie inside the image (and the vignetting map).
+    if (!(fu - kPatternRadius >= 0 && fv - kPatternRadius >= 0 && fu + kPatternRadius + 1 < im.cols &&
+          fv + kPatternRadius + 1 < im.rows))
+      continue;
+    if (vmap && !(fu + kPatternRadius + 1 < vmap->cols && fv + kPatternRadius + 1 < vmap->rows)) continue;
+    const int x0 = static_cast<int>(fu), y0 = static_cast<int>(fv);
+    const float wx = static_cast<float>(uv.x() - fu), wy = static_cast<float>(uv.y() - fv);
+    // Light factor.
+    double sf = 1.0;
+    Eigen::RowVector3d d_s_d_X = Eigen::RowVector3d::Zero(), d_s_d_n = Eigen::RowVector3d::Zero();
+    Vec3 n_body = Vec3::Zero();
+    if (lamp_model) {
+      const double* lm = &pk.lamp[4 * i];
+      if (!(lm[3] > 0)) continue;
+      n_body = R_th * Vec3(lm[0], lm[1], lm[2]);
+      Eigen::RowVector3d d_E_d_P, d_E_d_n;
+      const double E = lamp_irradiance(*ph.lamps, X / rho, R_cb * n_body, build ? &d_E_d_P : nullptr,
+                                       build ? &d_E_d_n : nullptr);
+      sf = E / lm[3];
+      if (build) {
+        d_s_d_X = d_E_d_P / (rho * lm[3]);
+        d_s_d_n = d_E_d_n / lm[3];
+      }
+    } else if (active) {
+      const double n2 = X.squaredNorm();
+      sf = 1.0 / n2;
+      d_s_d_X = -2.0 * X.transpose() / (n2 * n2);
+    }
+    if (uv_out) (*uv_out)[pk.index[i]] = uv;
+    const float gs = static_cast<float>(gain * sf), gf = static_cast<float>(gain);
+    const float bt = static_cast<float>(b_t);
+    // Residuals and the Jacobian coefficients over the pattern.
+    float r[kPatternSize], A[kPatternSize], B[kPatternSize], C[kPatternSize], E[kPatternSize], F[kPatternSize],
+        wg[kPatternSize];
+    const float* base = im.ptr<float>(y0) + x0;
+    // Vignetting at the same coordinates as the image: the same weights, its own stride.
+    const float* vbase = vmap ? vmap->ptr<float>(y0) + x0 : nullptr;
+    const float* hp = &pk.host[8 * i];
+    float ss = 0;
+    for (int k = 0; k < kPatternSize; ++k) {
+      const float* q = base + off[k];
+      const float d0 = q[1] - q[0], d1 = q[stride + 1] - q[stride];
+      const float top = q[0] + wx * d0, bottom = q[stride] + wx * d1;
+      const float v = top + wy * (bottom - top);
+      const float gx = (1.f - wy) * d0 + wy * d1, gy = bottom - top;
+      float vt = 1.f, dvu = 0.f, dvv = 0.f;
+      if (vbase) {
+        const float* m = vbase + voff[k];
+        const float e0 = m[1] - m[0], e1 = m[vstride + 1] - m[vstride];
+        const float mt = m[0] + wx * e0, mb = m[vstride] + wx * e1;
+        vt = mt + wy * (mb - mt);
+        dvu = (1.f - wy) * e0 + wy * e1;
+        dvv = mb - mt;
+      }
+      const float host = hp[k] * vt;
+      const float predicted = gs * host + bt;
+      const bool clipped = predicted > white;
+      r[k] = v - (clipped ? white : predicted);
+      ss += r[k] * r[k];
+      wg[k] = c2 / (c2 + gx * gx + gy * gy);
+      if (clipped) {
+        A[k] = gx;
+        B[k] = gy;
+        C[k] = E[k] = F[k] = 0.f;
+      } else {
+        A[k] = gx - gs * hp[k] * dvu;
+        B[k] = gy - gs * hp[k] * dvv;
+        C[k] = -gf * host;
+        E[k] = -gs * host;
+        F[k] = -1.f;
+      }
+    }
+    ++acc->points;
+    acc->residuals += kPatternSize;
+    if (ss > cut_ss) {
+      acc->energy += outlier_energy;
+      continue;
+    }
+    if (outlier) (*outlier)[pk.index[i]] = false;
+    ++acc->inlier_points;
+    ++acc->inliers_per_camera[c];
+    acc->inlier_residuals += kPatternSize;
+    float M[15] = {}, gvec[5] = {};
+    float en = 0;
+    for (int k = 0; k < kPatternSize; ++k) {
+      const float a = std::abs(r[k]);
+      const float wh = a <= k_huber ? 1.f : k_huber / a;
+      en += wg[k] * (a <= k_huber ? r[k] * r[k] : 2.f * k_huber * a - k_huber * k_huber);
+      const float w = wg[k] * wh;
+      const float z[5] = {A[k], B[k], C[k], E[k], F[k]};
+      int m = 0;
+      for (int p = 0; p < 5; ++p) {
+        const float wz = w * z[p];
+        gvec[p] += wz * r[k];
+        for (int q = p; q < 5; ++q) M[m++] += wz * z[q];
+      }
+    }
+    acc->energy += en;
+    if (level0) {
+      acc->flow += std::hypot(uv.x() - pk.u[2 * i], uv.y() - pk.u[2 * i + 1]);
+      const Vec3 Xr = R_cb * P + t_rf * rho;
+      Vec2 q;
+      if (cam.project(Xr, &q)) acc->flow_rf += std::hypot(q.x() - pk.u[2 * i], q.y() - pk.u[2 * i + 1]);
+    }
+    if (!build) continue;
+    // d X / d pose = [R_cb rho, -hat(R_cb Y)], R_cb Y = X - t_cb rho.
+    Eigen::Matrix<double, 3, 6> d_X_d_pose;
+    d_X_d_pose.leftCols<3>() = R_cb * rho;
+    d_X_d_pose.rightCols<3>() = -hat(X - t_cb * rho) * R_cb;
+    Eigen::Matrix<double, 3, 6> D;
+    D.topRows<2>() = d_uv_d_X * d_X_d_pose;
+    if (active) {
+      D.row(2) = d_s_d_X * d_X_d_pose;
+      if (lamp_model) D.row(2).rightCols<3>() -= d_s_d_n * R_cb * hat(n_body);
+    } else {
+      D.row(2).setZero();
+    }
+    Eigen::Matrix<double, 5, 5> Ms;
+    int m = 0;
+    for (int p = 0; p < 5; ++p)
+      for (int q = p; q < 5; ++q, ++m) Ms(p, q) = Ms(q, p) = M[m];
+    const Eigen::Matrix<double, 6, 3> DtM = D.transpose() * Ms.topLeftCorner<3, 3>();
+    Hc->topLeftCorner<6, 6>().noalias() += DtM * D;
+    Hc->topRightCorner<6, 2>().noalias() += D.transpose() * Ms.topRightCorner<3, 2>();
+    Hc->bottomRightCorner<2, 2>() += Ms.bottomRightCorner<2, 2>();
+    bc->head<6>().noalias() += D.transpose() * Eigen::Vector3d(gvec[0], gvec[1], gvec[2]);
+    (*bc)(6) += gvec[3];
+    (*bc)(7) += gvec[4];
+  }
 }
 
 void Tracker::evaluate(int level, const FramePyramids& target, const TrackState& s, const TrackState& prior,
-                       double cutoff, bool build, Accum* acc) const {
+                       double cutoff, bool build, Accum* acc, bool reference_path) const {
+  if (level < static_cast<int>(evaluations_.size())) ++evaluations_[level];
   const int ncam = rig_.size();
   const int dim = 6 + 2 * ncam;
   if (build) {
@@ -226,7 +465,9 @@ void Tracker::evaluate(int level, const FramePyramids& target, const TrackState&
     const TargetPhotometry ph = photometry(c, tp, level);
     Eigen::Matrix<double, 8, 8> Hc = Eigen::Matrix<double, 8, 8>::Zero();
     Eigen::Matrix<double, 8, 1> bc = Eigen::Matrix<double, 8, 1>::Zero();
-    for (const RefPoint& p : levels_[level][c]) {
+    if (!reference_path) evaluate_packed(level, c, target, s, cutoff, build, acc, &Hc, &bc);
+    static const std::vector<RefPoint> kNone;
+    for (const RefPoint& p : reference_path ? levels_[level][c] : kNone) {
       if (!evaluate_point(p, T_cam_body_[c], s.T_target_host, T_bc, cam, im, ph, s.affine[c], &pr, build))
         continue;
       ++acc->points;
@@ -292,6 +533,19 @@ void Tracker::evaluate(int level, const FramePyramids& target, const TrackState&
   }
 }
 
+Tracker::Linearization Tracker::linearize(int level, const FramePyramids& target, const TrackState& state,
+                                          bool reference_path, double cutoff) const {
+  Accum acc;
+  evaluate(level, target, state, state, cutoff > 0 ? cutoff : photo_.outlier_threshold, true, &acc, reference_path);
+  Linearization lin;
+  lin.H = acc.H;
+  lin.b = acc.b;
+  lin.energy = acc.energy;
+  lin.points = acc.points;
+  lin.inlier_points = acc.inlier_points;
+  return lin;
+}
+
 TrackState Tracker::apply(const TrackState& s, const Eigen::VectorXd& dx) const {
   TrackState n = s;
   n.T_target_host = SE3::exp(dx.head<6>()) * s.T_target_host;
@@ -323,10 +577,17 @@ Tracker::Accum Tracker::optimize_level(int level, const FramePyramids& target, T
       *s = cand;
       cur = std::move(next);
       lambda = std::max(lambda * 0.25, 1e-7);
-      // Converged when the step moves points by ~0.03 level pixels (1e-4 rad at f = 320 on level
-      // 0, scaled with the level): further iterations only cost time.
-      if (dx.head<6>().norm() < 1e-4 * (1 << level) && dx.tail(dx.size() - 6).lpNorm<Eigen::Infinity>() < 1e-3)
-        break;
+      // Converged when the step moves the points by less than kConvergedPx level pixels (rotation
+      // by f |w|, translation by f rho_mean |v|) and changes no gain by more than 0.1 % and no
+      // offset by more than 0.05 intensity units: further iterations only cost time. (The old
+      // test, |dx| < 1e-4 with metres, radians and intensity offsets in one norm, held the
+      // translation to ~0.003 px and b to 1e-3 and ran every level to its iteration limit.)
+      const double f = level < static_cast<int>(focal_.size()) ? focal_[level] : 1.0;
+      const double moved = f * (dx.segment<3>(3).norm() + rho_mean_ * dx.head<3>().norm());
+      bool small = moved < kConvergedPx;
+      for (int c = 0; c < rig_.size() && small; ++c)
+        small = std::abs(dx(6 + 2 * c)) < 1e-3 && std::abs(dx(7 + 2 * c)) < 0.05;
+      if (small) break;
     } else {
       lambda = lambda == 0 ? 1e-4 : lambda * 4.0;
       if (lambda > 1e5) break;
@@ -416,23 +677,19 @@ std::vector<std::vector<bool>> Tracker::outliers(const FramePyramids& target, co
   if (uv) uv->assign(rig_.size(), {});
   const Vec2 nan(std::nan(""), std::nan(""));
   if (levels_.empty()) return out;
-  PointResidual pr;
+  // The fast path at level 0 without Jacobians: a point is an outlier unless it projects with its
+  // pattern inside the image and its pattern error stays under the cut.
+  Accum acc;
+  acc.inliers_per_camera.assign(rig_.size(), 0);
+  Eigen::Matrix<double, 8, 8> Hc;
+  Eigen::Matrix<double, 8, 1> bc;
   for (int c = 0; c < rig_.size(); ++c) {
-    const CameraPyramid& tp = target.cams[c];
-    const TargetPhotometry ph = photometry(c, tp, 0);
-    for (const RefPoint& p : levels_[0][c]) {
-      if (static_cast<int>(out[c].size()) <= p.index) out[c].resize(p.index + 1, false);
-      if (uv && static_cast<int>((*uv)[c].size()) <= p.index) (*uv)[c].resize(p.index + 1, nan);
-      if (!evaluate_point(p, T_cam_body_[c], s.T_target_host, rig_.cameras[c].T_body_cam, tp.camera[0],
-                          tp.image[0], ph, s.affine[c], &pr, false)) {
-        out[c][p.index] = true;
-        continue;
-      }
-      if (uv) (*uv)[c][p.index] = pr.u_target;
-      double ss = 0;
-      for (double r : pr.r) ss += r * r;
-      out[c][p.index] = ss > kPatternSize * photo_.outlier_threshold * photo_.outlier_threshold;
-    }
+    int size = 0;
+    for (const RefPoint& p : levels_[0][c]) size = std::max(size, p.index + 1);
+    out[c].assign(size, false);
+    for (const RefPoint& p : levels_[0][c]) out[c][p.index] = true;  // until shown to be an inlier
+    if (uv) (*uv)[c].assign(size, nan);
+    evaluate_packed(0, c, target, s, photo_.outlier_threshold, false, &acc, &Hc, &bc, &out[c], uv ? &(*uv)[c] : nullptr);
   }
   return out;
 }

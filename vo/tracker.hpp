@@ -98,6 +98,19 @@ class Tracker {
 
   int num_levels() const { return static_cast<int>(levels_.size()); }
 
+  // The normal equations of one level at a state (H over [pose 6 | (a, b) per camera], b, energy),
+  // from the packed fast path or from the per-point reference (evaluate_point); tests compare them.
+  struct Linearization {
+    Eigen::MatrixXd H;
+    Eigen::VectorXd b;
+    double energy = 0;
+    int points = 0, inlier_points = 0;
+  };
+  Linearization linearize(int level, const FramePyramids& target, const TrackState& state, bool reference_path,
+                          double cutoff = -1) const;
+  // Energy evaluations (with Jacobians) since construction, per level: what the time goes into.
+  const std::vector<long>& evaluations() const { return evaluations_; }
+
  private:
   struct Accum {
     Eigen::MatrixXd H;
@@ -111,7 +124,11 @@ class Tracker {
     double mean() const { return residuals > 0 ? energy / residuals : 1e30; }
   };
   void evaluate(int level, const FramePyramids& target, const TrackState& s, const TrackState& prior,
-                double cutoff, bool build, Accum* acc) const;
+                double cutoff, bool build, Accum* acc, bool reference_path = false) const;
+  // The fast path's inner loop over one camera's packed points; adds to the camera's 8x8 block.
+  void evaluate_packed(int level, int cam, const FramePyramids& target, const TrackState& s, double cutoff,
+                       bool build, Accum* acc, Eigen::Matrix<double, 8, 8>* Hc, Eigen::Matrix<double, 8, 1>* bc,
+                       std::vector<bool>* outlier = nullptr, std::vector<Vec2>* uv = nullptr) const;
   // One level of LM. Returns the final accumulation at the accepted state.
   Accum optimize_level(int level, const FramePyramids& target, TrackState* s, const TrackState& prior,
                        int iterations, double* cutoff) const;
@@ -126,6 +143,19 @@ class Tracker {
   std::vector<std::vector<CameraLamp>> lamps_;  // per camera; empty without a lamp model
   // levels_[l][cam] = points
   std::vector<std::vector<std::vector<RefPoint>>> levels_;
+  // The same points packed for the fast path: contiguous arrays per (level, camera).
+  struct Packed {
+    std::vector<double> geo;    // 4 per point: P = R_bc f + t_bc rho (host body, times rho) and rho
+    std::vector<float> host;    // 8 per point: (I_h - b_h) / V_h over the pattern
+    std::vector<double> lamp;   // 4 per point (lamp model only): normal in the host body, E at the host
+    std::vector<float> u;       // 2 per point: the host pixel at this level
+    std::vector<int> index;     // the point's index in the keyframe camera's points
+  };
+  std::vector<std::vector<Packed>> packed_;
+  mutable std::vector<long> evaluations_;
+  std::vector<double> focal_;  // per level: the largest fx, fy of the cameras
+  double rho_mean_ = 0;        // mean inverse distance of the level-0 points
+  static constexpr double kConvergedPx = 0.05;
 };
 
 }  // namespace mcvo::vo

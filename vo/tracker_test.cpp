@@ -153,6 +153,53 @@ TEST(Tracker, JacobiansMatchCentralDifferencesFisheyeVignetting) { check_jacobia
 TEST(Tracker, JacobiansMatchCentralDifferencesRigLamps) { check_jacobians("pinhole", true, true, true); }
 TEST(Tracker, JacobiansMatchCentralDifferencesFisheyeRigLamps) { check_jacobians("kannala-brandt", true, false, true); }
 
+// The packed fast path builds the same normal equations as the per-point reference
+// (evaluate_point summed point by point): the fast path works in float per pattern pixel, so
+// agreement to 1e-4 relative (float's 6e-8 times the few thousand terms per entry, with margin).
+void check_fast_path(bool active_illumination, bool vignetting, bool lamps, const std::string& model = "pinhole") {
+  Rig rig = test_rig("surround-1x2", 320, 240, model);
+  if (lamps) {
+    rig.illuminators = {{Vec3(0.4, 0.1, 1.3), Vec3(1, 0.1, -0.1).normalized(), 60, std::cos(0.3), std::cos(0.7)},
+                        {Vec3(0, 0, 2.0), Vec3::UnitX(), 10, -1, -1}};
+  }
+  for (auto& c : rig.cameras) c.photometric.vignetting = vignetting ? 1.0 : 0.0;
+  VoOptions o;
+  o.photometric.active_illumination = active_illumination;
+  const PhotometricModel photometric(rig, o.pyramid.levels);
+  const SyntheticScene scene = make_box_scene(3);
+  const SE3 T_w_h(so3_exp(Vec3(0.01, -0.02, 0.1)), Vec3(-5, 0.3, 0));
+  const SE3 T_th = SE3::exp((Vec6() << -0.3, 0.05, 0.02, 0.01, -0.01, 0.02).finished());
+  const MultiFrame fh = render_synthetic_frame(scene, rig, T_w_h, 0);
+  const MultiFrame ft = render_synthetic_frame(scene, rig, T_w_h * T_th.inverse(), 1);
+  Keyframe kf = make_keyframe(rig, fh, o);
+  kf.pyramids = build_frame_pyramids(fh, rig, o.pyramid.levels, &photometric);
+  for (int c = 0; c < rig.size(); ++c)
+    for (auto& p : kf.points[c]) p.normal = lamps ? (-p.bearing + Vec3(0.2, 0.1, 0)).normalized() : Vec3::Zero();
+  Tracker tracker(rig, o.photometric, o.tracker);
+  tracker.set_reference(kf);
+  const FramePyramids pt = build_frame_pyramids(ft, rig, o.pyramid.levels, &photometric);
+  TrackState s;
+  s.T_target_host = T_th * SE3::exp((Vec6() << 0.01, 0, -0.005, 0.001, 0.002, 0).finished());
+  s.affine = {Vec2(0.05, 2.0), Vec2(-0.03, -1.0)};
+  for (int level = 0; level < tracker.num_levels(); ++level) {
+    const auto fast = tracker.linearize(level, pt, s, false);
+    const auto ref = tracker.linearize(level, pt, s, true);
+    ASSERT_GT(ref.inlier_points, 20) << "level " << level;
+    EXPECT_EQ(fast.points, ref.points) << "level " << level;
+    EXPECT_EQ(fast.inlier_points, ref.inlier_points) << "level " << level;
+    EXPECT_NEAR(fast.energy, ref.energy, 1e-4 * ref.energy) << "level " << level;
+    const double hs = ref.H.cwiseAbs().maxCoeff(), bs = ref.b.cwiseAbs().maxCoeff();
+    EXPECT_LT((fast.H - ref.H).cwiseAbs().maxCoeff(), 1e-4 * hs) << "level " << level << "\n" << fast.H - ref.H;
+    EXPECT_LT((fast.b - ref.b).cwiseAbs().maxCoeff(), 1e-4 * bs) << "level " << level;
+  }
+}
+
+TEST(Tracker, FastPathMatchesReferencePath) { check_fast_path(false, false, false); }
+TEST(Tracker, FastPathMatchesReferencePathVignetting) { check_fast_path(false, true, false); }
+TEST(Tracker, FastPathMatchesReferencePathActiveIllumination) { check_fast_path(true, true, false); }
+TEST(Tracker, FastPathMatchesReferencePathRigLamps) { check_fast_path(true, true, true); }
+TEST(Tracker, FastPathMatchesReferencePathFisheye) { check_fast_path(false, true, false, "kannala-brandt"); }
+
 struct PoseError {
   double t_m, r_deg;
 };
