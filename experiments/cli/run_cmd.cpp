@@ -289,7 +289,23 @@ struct BenchArgs {
   std::vector<std::string> sets;
   int frames = 30;
   std::string counts = "1,2,4,8";
+  int repeat = 3;
 };
+
+// The 1-minute load average (/proc/loadavg), -1 if unreadable.
+double load_average() {
+  std::ifstream f("/proc/loadavg");
+  double l = -1;
+  f >> l;
+  return f ? l : -1.0;
+}
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
 
 void bench_track(const BenchArgs& a) {
   vo::VoOptions options = vo::load_vo_options("", a.sets);
@@ -325,33 +341,71 @@ void bench_track(const BenchArgs& a) {
     std::string item;
     while (std::getline(ss, item, ',')) counts.push_back(std::stoi(item));
   }
+  if (a.repeat < 1) throw InputError("", 0, "--repeat", "an integer >= 1, got " + std::to_string(a.repeat));
+  const BuildInfo& b = build_info();
   std::cout << "mcvo bench track: " << frames.size() << " frames from " << source << "; keyframe depths from "
-            << options.depth.source << "\n";
-  std::cout << "| cameras | track mean (ms) | track p95 (ms) | per camera mean (ms) | lost |\n"
-            << "|---:|---:|---:|---:|---:|\n";
+            << options.depth.source << "; " << a.repeat << " runs per row\n"
+            << "binary " << b.source() << "; cpu " << cpu_model_name() << ", VO compiled for " << b.baseline_isa << " (CPU best "
+            << renderer::cpu_best_isa() << "); load average " << load_average() << " before\n";
+  std::cout << "| cameras | track median (ms) | track p95 (ms) | per camera (ms) | per camera CPU (ms) | "
+               "hypotheses / frame | lost |\n"
+            << "|---:|---:|---:|---:|---:|---:|---:|\n";
+  std::vector<std::string> evaluation_lines;
   for (int n : counts) {
     if (n > rig.size()) {
-      std::cout << "| " << n << " | (rig has " << rig.size() << " cameras) | | | |\n";
+      std::cout << "| " << n << " | (rig has " << rig.size() << " cameras) | | | | | |\n";
       continue;
     }
     std::vector<int> idx(n);
     std::iota(idx.begin(), idx.end(), 0);
     const Rig sub = rig.subset(idx);
-    vo::VoSystem system(sub, options);
-    std::vector<double> ms;
-    int lost = 0;
-    for (const auto& f : frames) {
-      const vo::FrameStatus st = system.process(select_cameras(f, idx));
-      if (st.stage == vo::Stage::kTracking && st.quality != vo::Quality::kLost) ms.push_back(st.track_ms);
-      lost += st.quality == vo::Quality::kLost;
+    // Each run: the mean over its tracked frames; the row: the median of the runs' means (wall and
+    // thread CPU time), the p95 over the frames of all runs.
+    std::vector<double> run_wall, run_cpu, all_ms;
+    int lost = 0, hyps = 0, tracked = 0, evals_frames = 0;
+    std::vector<long> evals;
+    for (int r = 0; r < a.repeat; ++r) {
+      vo::VoSystem system(sub, options);
+      std::vector<double> ms, cpu;
+      lost = 0;
+      for (const auto& f : frames) {
+        const vo::FrameStatus st = system.process(select_cameras(f, idx));
+        if (st.stage == vo::Stage::kTracking && st.quality != vo::Quality::kLost) {
+          ms.push_back(st.track_ms);
+          cpu.push_back(st.track_cpu_ms);
+          hyps += st.hypotheses_tried;
+          ++tracked;
+        }
+        lost += st.quality == vo::Quality::kLost;
+      }
+      if (r == 0 && !ms.empty()) {
+        evals = system.tracker_evaluations();
+        evals_frames = static_cast<int>(ms.size());
+      }
+      run_wall.push_back(stats_of(ms).mean);
+      run_cpu.push_back(stats_of(cpu).mean);
+      all_ms.insert(all_ms.end(), ms.begin(), ms.end());
     }
-    const Stats s = stats_of(ms);
-    char line[200];
-    std::snprintf(line, sizeof line, "| %d | %.2f | %.2f | %.2f | %d |", n, s.mean, s.p95, s.mean / n, lost);
+    const double wall = median_of(run_wall), cpu = median_of(run_cpu);
+    char line[240];
+    std::snprintf(line, sizeof line, "| %d | %.2f | %.2f | %.2f | %.2f | %.2f | %d |", n, wall, stats_of(all_ms).p95,
+                  wall / n, cpu / n, tracked > 0 ? static_cast<double>(hyps) / tracked : 0.0, lost);
     std::cout << line << "\n";
+    std::string per_level;
+    for (size_t l = 0; l < evals.size(); ++l) {
+      char e[48];
+      std::snprintf(e, sizeof e, "%s%zu: %.1f", l ? ", " : "", l, evals_frames ? double(evals[l]) / evals_frames : 0.0);
+      per_level += e;
+    }
+    if (!per_level.empty()) evaluation_lines.push_back("  " + std::to_string(n) + " cameras: " + per_level);
   }
-  std::cout << "(one thread; track time = pyramids + selection-free alignment incl. hypotheses, "
-               "without keyframe creation. Target <= 4 ms per camera.)\n";
+  if (!evaluation_lines.empty()) {
+    std::cout << "energy evaluations per tracked frame by pyramid level (first run):\n";
+    for (const auto& l : evaluation_lines) std::cout << l << "\n";
+  }
+  std::cout << "(one thread; track time = pyramids + alignment incl. hypotheses, without keyframe creation; "
+               "CPU = the thread's CPU clock; lost = frames lost in the last run. Target <= 3 ms per camera.)\n"
+            << "load average " << load_average() << " after\n";
 }
 
 }  // namespace
@@ -389,6 +443,7 @@ void register_run_commands(CLI::App& app, CLI::App& bench) {
   bt->add_option("--dataset", bargs->dataset, "Rendered dataset (needs >= 8 cameras for the 8-camera row)");
   bt->add_option("--frames", bargs->frames, "Frames per camera count (default 30)");
   bt->add_option("--counts", bargs->counts, "Camera counts (default 1,2,4,8)");
+  bt->add_option("--repeat", bargs->repeat, "Runs per camera count; the row reports their median (default 3)");
   bt->add_option("--set", bargs->sets, "Override a VO option");
   bt->callback([bargs] { bench_track(*bargs); });
 }
