@@ -156,6 +156,8 @@ void read_mapper(ConfigReader& c, MapperOptions& m) {
          "active-point budget per camera in the optimizer (each host keyframe's points taken in golden-ratio "
          "order, so any prefix is spread over the image)",
          10);
+  c.read("solver", m.solver, "window solver: native (vo/mapping/native_solver.cpp) or ceres (the reference)",
+         {"native", "ceres"});
 }
 
 }  // namespace

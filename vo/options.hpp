@@ -102,6 +102,7 @@ struct MapperOptions {
   int window = 7;                  // keyframes in the sliding window
   int iterations = 6;              // optimizer iterations per keyframe
   int max_points_per_camera = 800; // active-point budget per camera in the window optimizer
+  std::string solver = "native";   // window solver: native | ceres (the reference)
   std::string check() const;
 };
 

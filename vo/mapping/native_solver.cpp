@@ -96,8 +96,8 @@ NativeWindow::NativeWindow(const Rig& rig, const WindowOptions& o, const std::ve
   }
 }
 
-bool NativeWindow::eval(const Point& P, const Target& T, const State& x, double rho, PhotometricTerm* term,
-                        bool jac, Lin* out) const {
+bool NativeWindow::eval(const Point& P, const Target& T, const State& x, const std::vector<CameraFrame>& frames,
+                        double rho, PhotometricTerm* term, bool jac, Lin* out) const {
   term->target_image = &kfs_[T.kf].images[T.cam];
   term->target_vignetting = vignetting_of(kfs_[T.kf], T.cam);
   term->target_camera = &rig_.cameras[T.cam].camera;
@@ -115,29 +115,46 @@ bool NativeWindow::eval(const Point& P, const Target& T, const State& x, double 
     if (!term->evaluate(X, rho, ab_h, ab_t, out->r.data(), d_r_d_X.data(), d_r_d_rho.data(), out->J_ab_host.data(),
                         out->J_ab_target.data()))
       return false;
-    out->J_rho = d_r_d_X * T_th.translation() + d_r_d_rho;
+    out->J_rho = d_r_d_X.lazyProduct(T_th.translation()) + d_r_d_rho;
     return true;
   }
-  TemporalLinearization lin;
-  if (!linearize_temporal(*term, x.T_world_body[P.host_kf], x.T_world_body[T.kf],
-                          rig_.cameras[P.host_cam].T_body_cam, rig_.cameras[T.cam].T_body_cam.inverse(), ab_h, ab_t,
-                          rho, jac, &lin))
+  // As linearize_temporal, with the camera frames of the state computed once.
+  const CameraFrame& H = frames[P.host_kf * C_ + P.host_cam];
+  const CameraFrame& F = frames[T.kf * C_ + T.cam];
+  const Vec3 Xw = H.R_world_cam * term->bearing + H.t_world_cam * rho;  // rho * p_w
+  const Vec3 X = F.R_cam_world * Xw + F.t_cam_world * rho;
+  if (!jac) return term->evaluate(X, rho, ab_h, ab_t, out->r.data(), nullptr, nullptr, nullptr, nullptr);
+  Mat83 d_r_d_X;
+  Vec8 d_r_d_rho;
+  if (!term->evaluate(X, rho, ab_h, ab_t, out->r.data(), d_r_d_X.data(), d_r_d_rho.data(), out->J_ab_host.data(),
+                      out->J_ab_target.data()))
     return false;
-  out->r = lin.r;
-  if (jac) {
-    out->J_pose = lin.J_host;
-    out->J_ab_host = lin.J_ab_host;
-    out->J_ab_target = lin.J_ab_target;
-    out->J_rho = lin.J_rho;
-  }
+  Eigen::Matrix<double, 3, 6> d_Xw_d_delta;
+  d_Xw_d_delta << rho * Mat3::Identity(), -hat(Xw);
+  const Eigen::Matrix<double, 3, 6> d_X_d_host = F.R_cam_world * d_Xw_d_delta;
+  out->J_pose = d_r_d_X.lazyProduct(d_X_d_host);
+  out->J_rho = d_r_d_X.lazyProduct(F.R_cam_world * H.t_world_cam + F.t_cam_world) + d_r_d_rho;
   return true;
 }
 
-bool NativeWindow::residual(int p, int t, const State& x, double* r) const {
+std::vector<NativeWindow::CameraFrame> NativeWindow::camera_frames(const State& x) const {
+  std::vector<CameraFrame> out(static_cast<size_t>(K_) * C_);
+  for (int k = 0; k < K_; ++k) {
+    const SE3 T_body_world = x.T_world_body[k].inverse();
+    for (int c = 0; c < C_; ++c) {
+      const SE3 T_wc = x.T_world_body[k] * rig_.cameras[c].T_body_cam;
+      const SE3 T_cw = rig_.cameras[c].T_body_cam.inverse() * T_body_world;
+      out[k * C_ + c] = {T_wc.rotation(), T_cw.rotation(), T_wc.translation(), T_cw.translation()};
+    }
+  }
+  return out;
+}
+
+bool NativeWindow::residual(int p, int t, const State& x, const std::vector<CameraFrame>& frames, double* r) const {
   const Point& P = points_[p];
   PhotometricTerm term = P.base;
   Lin lin;
-  if (!eval(P, targets_[P.first_target + t], x, x.rho[p], &term, false, &lin)) return false;
+  if (!eval(P, targets_[P.first_target + t], x, frames, x.rho[p], &term, false, &lin)) return false;
   std::copy(lin.r.data(), lin.r.data() + kPatternSize, r);
   return true;
 }
@@ -151,6 +168,7 @@ void NativeWindow::linearize(const State& x) {
   V_.setZero(N_, P_count);
   hrr_.assign(P_count, 0.0);
   br_.assign(P_count, 0.0);
+  const std::vector<CameraFrame> frames = camera_frames(x);
   for_chunks([&](int c) {
     Eigen::MatrixXd& H = chunk_H_[c];
     Eigen::VectorXd& b = chunk_b_[c];
@@ -168,7 +186,7 @@ void NativeWindow::linearize(const State& x) {
       for (int t = 0; t < P.num_targets; ++t) {
         const Target& T = targets_[P.first_target + t];
         // A block that leaves the image contributes nothing (as the Ceres cost functions do).
-        if (!eval(P, T, x, x.rho[p], &term, true, &lin)) continue;
+        if (!eval(P, T, x, frames, x.rho[p], &term, true, &lin)) continue;
         const double s = lin.r.squaredNorm();
         cost += 0.5 * huber_rho(s, delta_);
         const double w = huber_weight(s, delta_);
@@ -176,8 +194,8 @@ void NativeWindow::linearize(const State& x) {
         if (T.stereo) {
           Eigen::Matrix<double, kPatternSize, 5> J;
           J << lin.J_ab_host, lin.J_ab_target, lin.J_rho;
-          const Eigen::Matrix<double, 5, 5> G = w * (J.transpose() * J);
-          const Eigen::Matrix<double, 5, 1> g = w * (J.transpose() * lin.r);
+          const Eigen::Matrix<double, 5, 5> G = w * J.transpose().lazyProduct(J);
+          const Eigen::Matrix<double, 5, 1> g = w * J.transpose().lazyProduct(lin.r);
           const int off[2] = {ah, at};
           for (int a = 0; a < 2; ++a) {
             for (int d = 0; d < 2; ++d) H.block<2, 2>(off[a], off[d]) += G.block<2, 2>(2 * a, 2 * d);
@@ -190,8 +208,8 @@ void NativeWindow::linearize(const State& x) {
           // Columns: host pose (target pose = -host pose), host (a, b), target (a, b), rho.
           Eigen::Matrix<double, kPatternSize, 11> J;
           J << lin.J_pose, lin.J_ab_host, lin.J_ab_target, lin.J_rho;
-          const Eigen::Matrix<double, 11, 11> G = w * (J.transpose() * J);
-          const Eigen::Matrix<double, 11, 1> g = w * (J.transpose() * lin.r);
+          const Eigen::Matrix<double, 11, 11> G = w * J.transpose().lazyProduct(J);
+          const Eigen::Matrix<double, 11, 1> g = w * J.transpose().lazyProduct(lin.r);
           const int pt = pose_offset(T.kf);
           const Eigen::Matrix<double, 6, 6> Gpp = G.block<6, 6>(0, 0);
           H.block<6, 6>(ph, ph) += Gpp;
@@ -237,6 +255,7 @@ void NativeWindow::linearize(const State& x) {
 double NativeWindow::cost(const State& x) const {
   const int P_count = static_cast<int>(points_.size());
   std::vector<double> chunk(num_chunks(), 0.0);
+  const std::vector<CameraFrame> frames = camera_frames(x);
   for_chunks([&](int c) {
     double sum = 0;
     const int end = std::min(P_count, (c + 1) * kChunkPoints);
@@ -245,7 +264,7 @@ double NativeWindow::cost(const State& x) const {
       const Point& P = points_[p];
       PhotometricTerm term = P.base;
       for (int t = 0; t < P.num_targets; ++t)
-        if (eval(P, targets_[P.first_target + t], x, x.rho[p], &term, false, &lin))
+        if (eval(P, targets_[P.first_target + t], x, frames, x.rho[p], &term, false, &lin))
           sum += 0.5 * huber_rho(lin.r.squaredNorm(), delta_);
     }
     chunk[c] = sum;
@@ -434,12 +453,17 @@ NativeWindow::State plus(const NativeWindow::State& x, const NativeWindow& w, co
 // Solves the damped (lambda > 0) or undamped (lambda = 0) normal equations by the Schur complement
 // on rho. H, b: the whole problem's camera block and gradient (undamped). False if the reduced
 // system is not positive definite.
+double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
 bool solve_step(const NativeWindow& w, const NativeProblem& prob, const Eigen::MatrixXd& H, const Eigen::VectorXd& b,
-                double lambda, NativeWindow::Step* step) {
+                double lambda, NativeWindow::Step* step, double* eliminate_ms = nullptr, double* factor_ms = nullptr) {
+  auto t = Clock::now();
   Eigen::MatrixXd S;
   Eigen::VectorXd bs;
   std::vector<double> s;
   w.point_schur(lambda, 0.0, &S, &bs, &s);
+  if (eliminate_ms) *eliminate_ms += ms_since(t);
+  t = Clock::now();
   const int n = static_cast<int>(prob.free_index.size());
   Eigen::MatrixXd A(n, n);
   Eigen::VectorXd g(n);
@@ -452,15 +476,22 @@ bool solve_step(const NativeWindow& w, const NativeProblem& prob, const Eigen::M
   step->dx.setZero(w.dimension());
   if (n > 0) {
     Eigen::LLT<Eigen::MatrixXd> llt(A);
-    if (llt.info() != Eigen::Success) return false;
+    if (llt.info() != Eigen::Success) {
+      if (factor_ms) *factor_ms += ms_since(t);
+      return false;
+    }
     const Eigen::VectorXd dxf = -llt.solve(g);
-    if (!dxf.allFinite()) return false;
+    if (!dxf.allFinite()) {
+      if (factor_ms) *factor_ms += ms_since(t);
+      return false;
+    }
     for (int i = 0; i < n; ++i) step->dx(prob.free_index[i]) = dxf(i);
   }
   const int P = static_cast<int>(w.points().size());
   step->drho.assign(P, 0.0);
   const Eigen::VectorXd vdx = w.V().transpose() * step->dx;
   for (int p = 0; p < P; ++p) step->drho[p] = -s[p] * (w.b_rho()[p] + vdx(p));
+  if (factor_ms) *factor_ms += ms_since(t);
   return true;
 }
 
@@ -483,6 +514,7 @@ WindowSummary WindowOptimizer::optimize_native(std::vector<WindowKeyframe>& kfs,
   const int K = st.num_keyframes();
   NativeWindow w(rig_, options_, lamps_, kfs, pts, st, select_points(options_, st, pts, C));
   NativeProblem prob(w, options_, prior_, st.index, K, C);
+  sum.build_ms = ms_since(t0);
   for (const auto& P : w.points()) pts[P.index].active = true;
   sum.active_points = static_cast<int>(w.points().size());
   sum.temporal_blocks = w.temporal_blocks();
@@ -496,7 +528,9 @@ WindowSummary WindowOptimizer::optimize_native(std::vector<WindowKeyframe>& kfs,
   // Levenberg-Marquardt with Ceres' trust-region rules (LevenbergMarquardtStrategy defaults).
   NativeWindow::State x = w.initial_state();
   auto linearize = [&](const NativeWindow::State& at, Eigen::MatrixXd* H, Eigen::VectorXd* b) {
+    const auto t = Clock::now();
     w.linearize(at);
+    sum.linearize_ms += ms_since(t);
     *H = w.H();
     *b = w.b();
     prob.add_priors(at, K, C, H, b);
@@ -537,7 +571,7 @@ WindowSummary WindowOptimizer::optimize_native(std::vector<WindowKeyframe>& kfs,
     ++iterations;
     const double lambda = 1.0 / radius;
     NativeWindow::Step step;
-    bool good = solve_step(w, prob, H, b, lambda, &step);
+    bool good = solve_step(w, prob, H, b, lambda, &step, &sum.eliminate_ms, &sum.factor_ms);
     double model_decrease = 0;
     if (good) {
       // Predicted decrease of the undamped model: -(g^T d + 1/2 d^T H d) over (x, rho).
@@ -559,7 +593,9 @@ WindowSummary WindowOptimizer::optimize_native(std::vector<WindowKeyframe>& kfs,
         break;
       }
       const NativeWindow::State y = plus(x, w, step.dx, step.drho, K, C);
+      const auto te = Clock::now();
       const double new_cost = w.cost(y) + prob.prior_cost(y, K, C);
+      sum.evaluate_ms += ms_since(te);
       const double actual = cost - new_cost;
       if (std::isfinite(new_cost) && std::abs(actual) <= options_.function_tolerance * cost) {
         termination = "function tolerance";
@@ -604,16 +640,18 @@ WindowSummary WindowOptimizer::optimize_native(std::vector<WindowKeyframe>& kfs,
     }
     for (size_t p = 0; p < w.points().size(); ++p) pts[w.points()[p].index].rho = x.rho[p];
     // Per-point pattern RMS (weights divided out) over the blocks that still evaluate.
+    const auto to = Clock::now();
     const int P_count = static_cast<int>(w.points().size());
     std::vector<double> sum2(P_count, 0.0);
     std::vector<int> used(P_count, 0);
+    const auto frames = w.camera_frames(x);
     w.for_chunks([&](int c) {
       const int end = std::min(P_count, (c + 1) * NativeWindow::kChunkPoints);
       for (int p = c * NativeWindow::kChunkPoints; p < end; ++p) {
         const auto& P = w.points()[p];
         for (int t = 0; t < P.num_targets; ++t) {
           double r[kPatternSize];
-          if (!w.residual(p, t, x, r)) continue;
+          if (!w.residual(p, t, x, frames, r)) continue;
           if (std::all_of(r, r + kPatternSize, [](double v) { return v == 0.0; })) continue;
           for (int k = 0; k < kPatternSize; ++k) {
             const double u = r[k] / P.base.sqrt_weight[k];
@@ -633,8 +671,9 @@ WindowSummary WindowOptimizer::optimize_native(std::vector<WindowKeyframe>& kfs,
         ++sum.new_outliers;
       }
     }
+    sum.outlier_ms = ms_since(to);
   }
-  sum.solve_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  sum.solve_ms = ms_since(t0);
   return sum;
 }
 

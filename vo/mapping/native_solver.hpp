@@ -82,7 +82,14 @@ class NativeWindow {
 
   // Residuals of point p's target t (of the point's list) at x without Jacobians; false if the
   // block does not evaluate (left the image).
-  bool residual(int p, int t, const State& x, double* r) const;
+  // Camera frames of a state, per keyframe-camera (k * C + c): computed once per pass instead of
+  // per block (the same products as linearize_temporal, so the same numbers).
+  struct CameraFrame {
+    Mat3 R_world_cam, R_cam_world;
+    Vec3 t_world_cam, t_cam_world;
+  };
+  std::vector<CameraFrame> camera_frames(const State& x) const;
+  bool residual(int p, int t, const State& x, const std::vector<CameraFrame>& frames, double* r) const;
 
   // Runs fn(chunk) for every chunk, over num_threads threads.
   template <typename F>
@@ -95,8 +102,8 @@ class NativeWindow {
     Mat86 J_pose;  // host pose; the target pose has -J_pose
     Mat82 J_ab_host, J_ab_target;
   };
-  bool eval(const Point& P, const Target& T, const State& x, double rho, PhotometricTerm* term, bool jac,
-            Lin* out) const;
+  bool eval(const Point& P, const Target& T, const State& x, const std::vector<CameraFrame>& frames, double rho,
+            PhotometricTerm* term, bool jac, Lin* out) const;
 
   const Rig& rig_;
   const WindowOptions& o_;

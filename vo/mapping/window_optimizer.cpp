@@ -268,10 +268,11 @@ bool linearize_temporal(const PhotometricTerm& term, const SE3& T_world_host, co
   Eigen::Matrix<double, 3, 6> d_Xw_d_delta;
   d_Xw_d_delta << rho * Mat3::Identity(), -hat(Xw);
   const Eigen::Matrix<double, 3, 6> d_X_d_host = R_cw * d_Xw_d_delta;
-  out->J_host = d_r_d_X * d_X_d_host;
+  // Fixed 8-row products: coefficient-based (Eigen would route them through its GEMM kernel).
+  out->J_host = d_r_d_X.lazyProduct(d_X_d_host);
   out->J_target = -out->J_host;
   // d X / d rho = translation of T_ct_ch = R_cw t_wch + t_ctw.
-  out->J_rho = d_r_d_X * (R_cw * T_world_ch.translation() + T_ct_world.translation()) + d_r_d_rho;
+  out->J_rho = d_r_d_X.lazyProduct(R_cw * T_world_ch.translation() + T_ct_world.translation()) + d_r_d_rho;
   return true;
 }
 

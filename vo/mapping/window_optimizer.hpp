@@ -84,7 +84,12 @@ struct WindowSummary {
   int active_points = 0;
   int new_outliers = 0;
   double solve_ms = 0.0;
-  std::string message;               // Ceres' brief report or the reason it did not run
+  // Native solver only, parts of solve_ms: building the blocks, linearising (evaluate + accumulate),
+  // eliminating rho (rank updates), factorising the reduced system, evaluating candidate costs,
+  // the final residuals (outliers).
+  double build_ms = 0.0, linearize_ms = 0.0, eliminate_ms = 0.0, factor_ms = 0.0, evaluate_ms = 0.0,
+         outlier_ms = 0.0;
+  std::string message;               // the solver's brief report or the reason it did not run
 };
 
 struct MarginalizationSummary {
