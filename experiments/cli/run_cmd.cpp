@@ -446,6 +446,7 @@ void register_run_commands(CLI::App& app, CLI::App& bench) {
   bt->add_option("--repeat", bargs->repeat, "Runs per camera count; the row reports their median (default 3)");
   bt->add_option("--set", bargs->sets, "Override a VO option");
   bt->callback([bargs] { bench_track(*bargs); });
+  register_window_bench(bench);
 }
 
 }  // namespace mcvo::cli
