@@ -2,6 +2,7 @@
 // Helpers shared by the unit tests of every module (header-only, test code only).
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -66,6 +67,25 @@ inline void expect_input_error(const std::function<void()>& fn,
       EXPECT_NE(what.find(f), std::string::npos) << "message '" << what << "' lacks '" << f << "'";
     }
   }
+}
+
+// A docs page carries a generated section between "<!-- BEGIN GENERATED: <name> -->" and
+// "<!-- END GENERATED: <name> -->" (a key table): it must equal what the code generates now.
+// With MCVO_UPDATE_DOCS set, a differing section is rewritten instead (golden update on request).
+inline void expect_generated_section(const std::filesystem::path& page, const std::string& name,
+                                     const std::string& generated, const std::string& how_to_regenerate) {
+  const std::string doc = read_text(page);
+  const std::string begin = "<!-- BEGIN GENERATED: " + name + " -->\n", end = "<!-- END GENERATED: " + name + " -->";
+  const size_t a = doc.find(begin), b = doc.find(end);
+  ASSERT_NE(a, std::string::npos) << page << " lacks the marker " << begin;
+  ASSERT_NE(b, std::string::npos) << page << " lacks the marker " << end;
+  const std::string section = doc.substr(a + begin.size(), b - a - begin.size());
+  if (std::getenv("MCVO_UPDATE_DOCS") && section != generated) {
+    write_text(page, doc.substr(0, a + begin.size()) + generated + doc.substr(b));
+    return;
+  }
+  EXPECT_EQ(section, generated) << page << ": regenerate with " << how_to_regenerate
+                                << " (paste between the markers) or run this test with MCVO_UPDATE_DOCS=1";
 }
 
 }  // namespace mcvo::test

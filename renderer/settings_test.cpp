@@ -27,14 +27,8 @@ TEST(Settings, UnknownKeysAndBadValuesNameFileAndLine) {
 
 // docs/renderer.md carries the generated key table between markers; it must match the code.
 TEST(Settings, DocumentedKeyTableMatchesTheCode) {
-  const std::string doc = test::read_text(test::source_dir() / "docs" / "renderer.md");
-  const std::string begin = "<!-- BEGIN GENERATED KEYS -->\n", end = "<!-- END GENERATED KEYS -->";
-  const size_t b = doc.find(begin), e = doc.find(end);
-  ASSERT_NE(b, std::string::npos);
-  ASSERT_NE(e, std::string::npos);
-  const std::string table = doc.substr(b + begin.size(), e - b - begin.size());
-  EXPECT_EQ(table, markdown_key_table(render_key_docs()))
-      << "regenerate with: mcvo render --print-keys (see docs/renderer.md)";
+  test::expect_generated_section(test::source_dir() / "docs/renderer.md", "renderer keys",
+                                 markdown_key_table(render_key_docs()), "`mcvo render --print-keys`");
 }
 
 }  // namespace

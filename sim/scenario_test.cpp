@@ -189,20 +189,8 @@ TEST(Scenario, ExampleScenarioFilesLoad) {
 
 // docs/scenario.md carries the generated key table between marker comments.
 TEST(Scenario, DocumentationTableMatchesTheCode) {
-  const std::string doc = test::read_text(test::source_dir() / "docs/scenario.md");
-  const std::string begin = "<!-- BEGIN GENERATED: sim keys -->\n", end = "<!-- END GENERATED: sim keys -->";
-  const size_t a = doc.find(begin), b = doc.find(end);
-  ASSERT_NE(a, std::string::npos) << "docs/scenario.md lacks the begin marker";
-  ASSERT_NE(b, std::string::npos) << "docs/scenario.md lacks the end marker";
-  const std::string table = doc.substr(a + begin.size(), b - a - begin.size());
-  const std::string code = markdown_key_table(scenario_key_docs());
-  if (std::getenv("MCVO_UPDATE_DOCS") && table != code) {  // golden update on request only
-    test::write_text(test::source_dir() / "docs/scenario.md",
-                     doc.substr(0, a + begin.size()) + code + doc.substr(b));
-    return;
-  }
-  EXPECT_EQ(table, code) << "regenerate with `mcvo scenario keys --markdown` (paste between the markers) or "
-                            "run this test with MCVO_UPDATE_DOCS=1";
+  test::expect_generated_section(test::source_dir() / "docs/scenario.md", "sim keys",
+                                 markdown_key_table(scenario_key_docs()), "`mcvo scenario keys --markdown`");
 }
 
 TEST(Scenario, FlattenListsEveryLeaf) {

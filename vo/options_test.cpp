@@ -65,20 +65,8 @@ TEST(Options, CheckUsesTheReadersRanges) {
 // docs/vo.md carries the generated key table between marker comments: every key in the docs
 // exists in the code with that default and range, and the reverse.
 TEST(Options, DocumentationTableMatchesTheCode) {
-  const auto path = test::source_dir() / "docs/vo.md";
-  const std::string doc = test::read_text(path);
-  const std::string begin = "<!-- BEGIN GENERATED: vo keys -->\n", end = "<!-- END GENERATED: vo keys -->";
-  const size_t a = doc.find(begin), b = doc.find(end);
-  ASSERT_NE(a, std::string::npos) << "docs/vo.md lacks the begin marker";
-  ASSERT_NE(b, std::string::npos) << "docs/vo.md lacks the end marker";
-  const std::string table = doc.substr(a + begin.size(), b - a - begin.size());
-  const std::string code = markdown_key_table(vo_key_docs());
-  if (std::getenv("MCVO_UPDATE_DOCS") && table != code) {  // golden update on request only
-    test::write_text(path, doc.substr(0, a + begin.size()) + code + doc.substr(b));
-    return;
-  }
-  EXPECT_EQ(table, code) << "regenerate with `mcvo run --print-keys` (paste between the markers) or run this "
-                            "test with MCVO_UPDATE_DOCS=1";
+  test::expect_generated_section(test::source_dir() / "docs/vo.md", "vo keys", markdown_key_table(vo_key_docs()),
+                                 "`mcvo run --print-keys`");
 }
 
 TEST(Options, YamlOverridesAndSet) {

@@ -323,20 +323,9 @@ namespace {
 // docs/experiments.md carries the generated sweep key table between marker comments: every key
 // in the docs exists in the reader with that default and range, and the reverse.
 TEST(Sweep, DocumentationTableMatchesTheCode) {
-  const auto path = test::source_dir() / "docs/experiments.md";
-  const std::string doc = test::read_text(path);
-  const std::string begin = "<!-- BEGIN GENERATED: sweep keys -->\n", end = "<!-- END GENERATED: sweep keys -->";
-  const size_t a = doc.find(begin), b = doc.find(end);
-  ASSERT_NE(a, std::string::npos) << "docs/experiments.md lacks the begin marker";
-  ASSERT_NE(b, std::string::npos) << "docs/experiments.md lacks the end marker";
-  const std::string table = doc.substr(a + begin.size(), b - a - begin.size());
   const std::string code = markdown_key_table(sweep_key_docs());
-  if (std::getenv("MCVO_UPDATE_DOCS") && table != code) {  // golden update on request only
-    test::write_text(path, doc.substr(0, a + begin.size()) + code + doc.substr(b));
-    return;
-  }
-  EXPECT_EQ(table, code) << "regenerate with `mcvo sweep --print-keys` (paste between the markers) or run this "
-                            "test with MCVO_UPDATE_DOCS=1";
+  test::expect_generated_section(test::source_dir() / "docs/experiments.md", "sweep keys", code,
+                                 "`mcvo sweep --print-keys`");
   // The lists of maps are documented entry key by entry key.
   for (const char* key : {"scenarios[i].file", "cameras[i].cameras", "evals[i].align", "report.compare.metrics"})
     EXPECT_NE(code.find(std::string("`") + key + "`"), std::string::npos) << key;
