@@ -17,7 +17,6 @@ namespace {
 
 struct E2eCase {
   std::string lighting;
-  double min_success;         // fraction of frames with a valid pose
   double max_ate_m;           // ATE rmse after aligning the first pose
   double max_endpoint_pct;    // end-point drift in % of the path
 };
@@ -50,7 +49,10 @@ TEST_P(EndToEnd, RenderTrackScore) {
               c.lighting.c_str(), stream.ground_truth().size(), system.trajectory().size(), success,
               system.num_resets(), system.num_keyframes(), r.ate.trans_m.rmse, r.endpoint.pct,
               r.endpoint.path_m, wall_s);
-  EXPECT_GE(success, c.min_success);
+  // Every frame is tracked and nothing is lost in these runs (measured): a single lost frame or
+  // reset is a regression.
+  EXPECT_EQ(system.trajectory().size(), stream.ground_truth().size());
+  EXPECT_EQ(system.num_resets(), 0);
   EXPECT_LE(r.ate.trans_m.rmse, c.max_ate_m);
   EXPECT_LE(r.endpoint.pct, c.max_endpoint_pct);
 }
@@ -59,11 +61,13 @@ INSTANTIATE_TEST_SUITE_P(Lighting, EndToEnd,
                          // Measured at the commit that set them (320x240, 4 s, 80 frames, 24.5 m, every
                          // frame tracked; the VO repeats bit for bit; photometric calibration, rig
                          // lamps and clipping in the residual): day ATE 0.066 m / end-point 0.67 %
-                         // (25 keyframes), nir 0.089 m / 0.66 % (17), unlit 0.051 m / 0.44 % (18). The
-                         // same frames read back from disk (exposure times rounded to text) give
-                         // 0.066 / 0.68, 0.064 / 0.33, 0.051 / 0.43. Thresholds about twice the worst.
-                         ::testing::Values(E2eCase{"day", 0.95, 0.14, 1.4}, E2eCase{"nir", 0.95, 0.18, 1.4},
-                                           E2eCase{"unlit", 0.95, 0.11, 0.9}),
+                         // (25 keyframes), nir 0.089 m / 0.66 % (17), unlit 0.051 m / 0.44 % (18). With
+                         // the native window solver (default since 26a1d07), at 13fe6f6: day 0.0675 /
+                         // 0.68 % (25), nir 0.0616 / 0.35 % (17), unlit 0.0488 / 0.42 % (18), 80 of 80
+                         // frames tracked, no reset. Thresholds about twice the worst. (From disk:
+                         // tests/scoring.)
+                         ::testing::Values(E2eCase{"day", 0.14, 1.4}, E2eCase{"nir", 0.18, 1.4},
+                                           E2eCase{"unlit", 0.11, 0.9}),
                          [](const auto& info) { return info.param.lighting; });
 
 }  // namespace
