@@ -308,6 +308,53 @@ std::optional<ReportSection> comparison_section(const SweepSpec& spec, const Tab
   return sec;
 }
 
+// The Targets section (report.targets): every aggregate row a goal is about (its `where`, the
+// first evaluation unless it names one), its mean ± interval, and the verdict: "met" when the mean
+// is within the bound, "met, interval inside" when the whole 95 % interval is, "not met" otherwise.
+std::optional<ReportSection> targets_section(const SweepSpec& spec, const Table& agg) {
+  if (spec.report.targets.empty()) return std::nullopt;
+  ReportSection sec;
+  sec.title = "Targets";
+  sec.paragraphs.push_back("The sweep file's goals (report.targets) against aggregate.csv: \"met\" when the mean "
+                           "is within the bound, \"met, interval inside\" when the whole 95 % interval is.");
+  Table t;
+  t.header = {"target", "group", "measured", "bound", "verdict"};
+  for (const auto& g : spec.report.targets) {
+    std::string bound;
+    if (std::isfinite(g.min)) bound += ">= " + format_value(g.min);
+    if (std::isfinite(g.max)) bound += (bound.empty() ? "" : ", ") + std::string("<= ") + format_value(g.max);
+    bool any = false;
+    for (size_t r = 0; r < agg.rows.size(); ++r) {
+      bool match = true;
+      for (const auto& [k, v] : g.where) {
+        const int c = agg.column(k);
+        match = match && c >= 0 && agg.rows[r][c] == v;
+      }
+      const int ec = agg.column("eval");
+      if (!g.where.count("eval") && ec >= 0 && agg.rows[r][ec] != spec.evals.front().name) match = false;
+      if (!match) continue;
+      any = true;
+      std::string group;
+      for (const auto& k : kGroupColumns) {
+        const int c = agg.column(k);
+        if (c >= 0 && k != "eval" && !agg.rows[r][c].empty()) group += (group.empty() ? "" : ", ") + agg.rows[r][c];
+      }
+      const double mean = cell_number(agg, r, g.metric), hw = cell_number(agg, r, g.metric + "_ci95");
+      std::string verdict = "no value";
+      if (std::isfinite(mean)) {
+        const bool met = mean <= g.max && mean >= g.min;
+        const bool inside = std::isfinite(hw) && mean + hw <= g.max && mean - hw >= g.min;
+        verdict = !met ? "not met" : inside ? "met, interval inside" : "met";
+      }
+      t.rows.push_back({g.label, group, interval_cell(agg, r, g.metric), bound, verdict});
+    }
+    if (!any) t.rows.push_back({g.label, "", "", bound, "no run"});
+  }
+  sec.tables.push_back(t);
+  sec.table_captions.push_back("");
+  return sec;
+}
+
 void copy_some_frames(const SweepResult& res, const fs::path& out, ReportSection* frames, ReportSection* overlays) {
   // One middle frame of cam0 and of the last camera per dataset; one error plot per run.
   std::vector<std::string> done;
@@ -567,6 +614,7 @@ Report sweep_report(const SweepSpec& spec, const SweepResult& res, const SweepRu
   }
   rep.sections.push_back(table);
   if (auto cmp = comparison_section(spec, res.aggregate)) rep.sections.push_back(*cmp);
+  if (auto tg = targets_section(spec, res.aggregate)) rep.sections.push_back(*tg);
   if (!res.plots.empty()) {
     ReportSection plots;
     plots.title = "Plots";

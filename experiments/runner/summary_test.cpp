@@ -1,6 +1,8 @@
 #include "experiments/runner/summary.hpp"
 
 #include <cmath>
+#include <limits>
+#include <map>
 #include <cstdlib>
 #include <sstream>
 
@@ -272,6 +274,34 @@ TEST_F(FakeSweep, ComparisonAndDescriptionAreGeneratedFromTheSpecAndTheRuns) {
   EXPECT_NE(md.find("| day | 4 | 0.5 ± 0 | 0.25 ± 0 | 2x | disjoint |"), std::string::npos) << md;
   // Drift 10/N + seed: seeds 1 and 2 spread it by 0.5, t_{0.975,1} = 12.7: the intervals overlap.
   EXPECT_NE(md.find("| day | 4 | 6.5 ± 6.4 | 4 ± 6.4 | 1.62x | overlap |"), std::string::npos) << md;
+}
+
+TEST_F(FakeSweep, TargetsAreCheckedAgainstTheAggregate) {
+  auto target = [](std::string label, std::map<std::string, std::string> where, std::string metric, double max,
+                   double min) {
+    ReportTarget t;
+    t.label = std::move(label);
+    t.where = std::move(where);
+    t.metric = std::move(metric);
+    t.max = max;
+    t.min = min;
+    return t;
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  spec_.report.targets = {
+      target("ATE day 4", {{"lighting", "day"}, {"num_cameras", "4"}}, "ate_trans_rmse_m", 0.3, -inf),
+      target("drift day 2", {{"lighting", "day"}, {"num_cameras", "2"}}, "endpoint_drift_pct", 7.0, -inf),
+      target("success unlit 2", {{"lighting", "unlit"}, {"num_cameras", "2"}}, "success_rate", inf, 0.9),
+      target("dusk", {{"lighting", "dusk"}}, "success_rate", inf, 0.5)};
+  run_sweep(spec_, ro_);
+  const std::string md = read_text(ro_.out / "README.md");
+  // ATE = 1/4 in both seeds; drift 6.5 ± 6.4 (its interval reaches past 7); success = 2/10.
+  EXPECT_NE(md.find("| ATE day 4 | base, day, 4, 4 | 0.25 ± 0 | <= 0.3 | met, interval inside |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| drift day 2 | base, day, 2, 2 | 6.5 ± 6.4 | <= 7 | met |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| success unlit 2 | base, unlit, 2, 2 | 0.2 ± 0 | >= 0.9 | not met |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| dusk |   |   | >= 0.5 | no run |"), std::string::npos) << md;  // empty cells
 }
 
 TEST_F(FakeSweep, JobsOfAnotherBinaryAreRedoneAndTheReportSaysSo) {

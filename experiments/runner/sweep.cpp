@@ -1,6 +1,7 @@
 #include "experiments/runner/sweep.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 #include <sstream>
 
@@ -232,6 +233,33 @@ EvalSpec read_eval(ConfigReader& e, const YAML::Node& node, SweepSpec& s) {
   return ev;
 }
 
+ReportTarget read_target(ConfigReader& t) {
+  ReportTarget g;
+  t.read("label", g.label, "the goal in words, e.g. 'day, 4 cameras: t_err <= 1 %'");
+  t.read("metric", g.metric, "the aggregate metric the goal bounds", kIntervalColumnNames);
+  t.read("max", g.max, "met when the mean is at most this (default: no upper bound)");
+  t.read("min", g.min, "met when the mean is at least this (default: no lower bound)");
+  t.document("where", "map", "{}", "keys among scenario, lighting, camera_set, num_cameras, eval",
+             "the aggregate rows the goal is about (every row if empty)");
+  if (t.documenting() && !t.node().IsMap()) return g;  // key docs only
+  const YAML::Node w = t.raw("where");
+  if (w.IsDefined() && !w.IsNull()) {
+    if (!w.IsMap()) t.fail("where", "a map of group column -> value");
+    for (const auto& kv : w) {
+      const std::string k = kv.first.as<std::string>();
+      if (k != "scenario" && k != "lighting" && k != "camera_set" && k != "num_cameras" && k != "eval")
+        t.fail("where", "keys among scenario, lighting, camera_set, num_cameras, eval; got '" + k + "'");
+      if (!kv.second.IsScalar()) t.fail("where", "a scalar value for '" + k + "'");
+      g.where[k] = kv.second.as<std::string>();
+    }
+  }
+  if (g.metric.empty()) t.fail("metric", "the metric the goal bounds");
+  if (!std::isfinite(g.max) && !std::isfinite(g.min)) t.fail("max", "a bound: max, min or both");
+  if (g.label.empty()) t.fail("label", "the goal in words");
+  t.finish();
+  return g;
+}
+
 // The whole sweep file; with docs, every key is also recorded (the lists of maps through one
 // empty entry each), for `sweep_key_docs()`.
 SweepSpec read_sweep(YAML::Node root, const std::string& path, std::vector<KeyDoc>* docs) {
@@ -337,6 +365,19 @@ SweepSpec read_sweep(YAML::Node root, const std::string& path, std::vector<KeyDo
                           "endpoint_drift_pct; got '" + m + "'");
     }
     c.finish();
+    rp.document("targets", "list of maps", "[]", "", "goals the README checks the results against (keys below)");
+    if (docs) {
+      ConfigReader t(YAML::Node(), path, "report.targets[i]", docs);
+      read_target(t);
+    }
+    if (rp.has("targets")) {
+      const YAML::Node ts = rp.raw("targets");
+      if (!ts.IsSequence()) rp.fail("targets", "a list of {label, where, metric, max, min}");
+      for (size_t i = 0; i < ts.size(); ++i) {
+        ConfigReader t(ts[i], path, "report.targets[" + std::to_string(i) + "]");
+        s.report.targets.push_back(read_target(t));
+      }
+    }
     rp.finish();
   }
   r.finish();

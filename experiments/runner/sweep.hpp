@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -43,12 +44,23 @@ struct PlotSpec {
 // What the generated README says beyond the tables: prose about what was run (no figures: every
 // figure of a report is computed from the runs), and a comparison of one group column's values
 // against a baseline value, computed from the aggregate (ratios and whether the intervals overlap).
+// A goal a sweep is run against ("by day with 4 cameras, t_err <= 1 %"): the README's Targets table
+// gives the measured mean and interval of the matching aggregate rows and whether they meet it.
+struct ReportTarget {
+  std::string label;                         // what the goal is, in words
+  std::map<std::string, std::string> where;  // group column -> value (e.g. lighting: day, num_cameras: 4)
+  std::string metric;                        // an aggregate metric column
+  double max = std::numeric_limits<double>::infinity();    // met when the mean is <= max ...
+  double min = -std::numeric_limits<double>::infinity();   // ... and >= min
+};
+
 struct ReportSpec {
   std::vector<std::string> description;     // paragraphs of the "What was run" section
   std::string compare_column;               // aggregate column, e.g. camera_set ("" = no comparison)
   std::string compare_baseline;             // its baseline value, e.g. stereo
   std::vector<std::string> compare_metrics = {"kitti_t_err_pct", "endpoint_drift_pct", "ate_trans_rmse_m",
                                               "success_rate"};
+  std::vector<ReportTarget> targets;
 };
 
 struct SweepSpec {

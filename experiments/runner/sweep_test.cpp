@@ -333,3 +333,29 @@ TEST(Sweep, DocumentationTableMatchesTheCode) {
 
 }  // namespace
 }  // namespace mcvo::runner
+
+namespace mcvo::runner {
+namespace {
+
+TEST(SweepFile, ReportTargetsAreReadAndCheckedWithTheirKey) {
+  TempDir tmp;
+  const auto f = (tmp.path() / "s.yaml").string();
+  write_text(f, "scenario: x.yaml\nreport:\n  targets:\n"
+                "    - {label: day t_err, where: {lighting: day, num_cameras: 4}, metric: kitti_t_err_pct, max: 1}\n");
+  const SweepSpec s = load_sweep(f);
+  ASSERT_EQ(s.report.targets.size(), 1u);
+  EXPECT_EQ(s.report.targets[0].label, "day t_err");
+  EXPECT_EQ(s.report.targets[0].where.at("num_cameras"), "4");
+  EXPECT_EQ(s.report.targets[0].max, 1.0);
+  write_text(f, "scenario: x.yaml\nreport:\n  targets: [{label: a, metric: realtime_factor, min: 1}]\n");
+  test::expect_input_error([&] { load_sweep(f); }, {"s.yaml", "report.targets[0].metric"});
+  write_text(f, "scenario: x.yaml\nreport:\n  targets: [{label: a, metric: success_rate}]\n");
+  test::expect_input_error([&] { load_sweep(f); }, {"s.yaml", "report.targets[0].max", "bound"});
+  write_text(f, "scenario: x.yaml\nreport:\n  targets: [{label: a, metric: success_rate, min: 1, where: {seed: 1}}]\n");
+  test::expect_input_error([&] { load_sweep(f); }, {"s.yaml", "report.targets[0].where", "seed"});
+  // The shipped loop500 sweep checks issue #6's goals.
+  EXPECT_GE(load_sweep((test::source_dir() / "experiments/sweeps/loop500.yaml").string()).report.targets.size(), 4u);
+}
+
+}  // namespace
+}  // namespace mcvo::runner

@@ -24,7 +24,12 @@ report:
       Issue #6's accuracy check: the default rig (surround-2x2, 4 cameras, 640x480, 20 Hz) driving the
       default loop of the procedural city for 60 s (a 3 s pull-away, then about 10 m/s round 2 x 2
       blocks of 80 m, four corners), by day and under NIR, five seeds; the VO on all four cameras and
-      on the front stereo pair (cameras 0, 1) of the same images. Issue #6's targets: by day with
-      4 cameras t_err <= 1 % (aim 0.3 %) and r_err <= 0.005 deg/m; under NIR with 4 cameras
-      t_err <= 2 %; a real-time factor >= 1 for 4 cameras.
+      on the front stereo pair (cameras 0, 1) of the same images, checked against issue #6's
+      targets (the Targets section; the real-time factor target, >= 1 for 4 cameras, is in the
+      RTF column).
   compare: {column: num_cameras, baseline: "2"}
+  targets:
+    - {label: "day, 4 cameras: t_err <= 1 %", where: {lighting: day, num_cameras: 4}, metric: kitti_t_err_pct, max: 1.0}
+    - {label: "day, 4 cameras: t_err aim 0.3 %", where: {lighting: day, num_cameras: 4}, metric: kitti_t_err_pct, max: 0.3}
+    - {label: "day, 4 cameras: r_err <= 0.005 deg/m", where: {lighting: day, num_cameras: 4}, metric: kitti_r_err_deg_per_m, max: 0.005}
+    - {label: "nir, 4 cameras: t_err <= 2 %", where: {lighting: nir, num_cameras: 4}, metric: kitti_t_err_pct, max: 2.0}
