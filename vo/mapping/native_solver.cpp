@@ -159,19 +159,32 @@ bool NativeWindow::residual(int p, int t, const State& x, const std::vector<Came
   return true;
 }
 
-void NativeWindow::linearize(const State& x) {
+// The outlier test's share of one block: its unweighted squared residuals, unless it left the
+// image (all zero, as a Ceres block that could not evaluate).
+void add_outlier_statistics(const NativeWindow::Point& P, const Vec8& r, double* sum2, int* used) {
+  if ((r.array() == 0.0).all()) return;
+  for (int k = 0; k < kPatternSize; ++k) {
+    const double u = r(k) / P.base.sqrt_weight[k];
+    *sum2 += u * u;
+  }
+  ++*used;
+}
+
+void NativeWindow::linearize(const State& x, Linearization* out) const {
   const int P_count = static_cast<int>(points_.size());
   const int n_chunks = num_chunks();
-  chunk_H_.resize(n_chunks);
-  chunk_b_.resize(n_chunks);
-  chunk_cost_.assign(n_chunks, 0.0);
-  V_.setZero(N_, P_count);
-  hrr_.assign(P_count, 0.0);
-  br_.assign(P_count, 0.0);
+  std::vector<Eigen::MatrixXd> chunk_H(n_chunks);
+  std::vector<Eigen::VectorXd> chunk_b(n_chunks);
+  std::vector<double> chunk_cost(n_chunks, 0.0);
+  out->V.setZero(N_, P_count);
+  out->h_rho.assign(P_count, 0.0);
+  out->b_rho.assign(P_count, 0.0);
+  out->sum2.assign(P_count, 0.0);
+  out->used.assign(P_count, 0);
   const std::vector<CameraFrame> frames = camera_frames(x);
   for_chunks([&](int c) {
-    Eigen::MatrixXd& H = chunk_H_[c];
-    Eigen::VectorXd& b = chunk_b_[c];
+    Eigen::MatrixXd& H = chunk_H[c];
+    Eigen::VectorXd& b = chunk_b[c];
     H.setZero(N_, N_);
     b.setZero(N_);
     double cost = 0;
@@ -180,13 +193,14 @@ void NativeWindow::linearize(const State& x) {
     for (int p = c * kChunkPoints; p < end; ++p) {
       const Point& P = points_[p];
       PhotometricTerm term = P.base;
-      auto v = V_.col(p);
+      auto v = out->V.col(p);
       double hrr = 0, br = 0;
       const int ph = pose_offset(P.host_kf), ah = affine_offset(P.host_kf, P.host_cam);
       for (int t = 0; t < P.num_targets; ++t) {
         const Target& T = targets_[P.first_target + t];
         // A block that leaves the image contributes nothing (as the Ceres cost functions do).
         if (!eval(P, T, x, frames, x.rho[p], &term, true, &lin)) continue;
+        add_outlier_statistics(P, lin.r, &out->sum2[p], &out->used[p]);
         const double s = lin.r.squaredNorm();
         cost += 0.5 * huber_rho(s, delta_);
         const double w = huber_weight(s, delta_);
@@ -236,25 +250,27 @@ void NativeWindow::linearize(const State& x) {
           br += g(10);
         }
       }
-      hrr_[p] = hrr;
-      br_[p] = br;
+      out->h_rho[p] = hrr;
+      out->b_rho[p] = br;
     }
-    chunk_cost_[c] = cost;
+    chunk_cost[c] = cost;
   });
   // Fixed reduction order: chunk 0, 1, ...
-  H_.setZero(N_, N_);
-  b_.setZero(N_);
-  cost_ = 0;
+  out->H.setZero(N_, N_);
+  out->b.setZero(N_);
+  out->cost = 0;
   for (int c = 0; c < n_chunks; ++c) {
-    H_ += chunk_H_[c];
-    b_ += chunk_b_[c];
-    cost_ += chunk_cost_[c];
+    out->H += chunk_H[c];
+    out->b += chunk_b[c];
+    out->cost += chunk_cost[c];
   }
 }
 
-double NativeWindow::cost(const State& x) const {
+double NativeWindow::cost(const State& x, std::vector<double>* sum2, std::vector<int>* used) const {
   const int P_count = static_cast<int>(points_.size());
   std::vector<double> chunk(num_chunks(), 0.0);
+  if (sum2) sum2->assign(P_count, 0.0);
+  if (used) used->assign(P_count, 0);
   const std::vector<CameraFrame> frames = camera_frames(x);
   for_chunks([&](int c) {
     double sum = 0;
@@ -264,8 +280,10 @@ double NativeWindow::cost(const State& x) const {
       const Point& P = points_[p];
       PhotometricTerm term = P.base;
       for (int t = 0; t < P.num_targets; ++t)
-        if (eval(P, targets_[P.first_target + t], x, frames, x.rho[p], &term, false, &lin))
+        if (eval(P, targets_[P.first_target + t], x, frames, x.rho[p], &term, false, &lin)) {
           sum += 0.5 * huber_rho(lin.r.squaredNorm(), delta_);
+          if (sum2 && used) add_outlier_statistics(P, lin.r, &(*sum2)[p], &(*used)[p]);
+        }
     }
     chunk[c] = sum;
   });
@@ -290,7 +308,7 @@ void NativeWindow::point_schur(double lambda, double min_pivot, Eigen::MatrixXd*
   const int P_count = static_cast<int>(points_.size());
   s->assign(P_count, 0.0);
   for (int p = 0; p < P_count; ++p) {
-    const double pivot = hrr_[p] + (lambda > 0 ? lambda * lm_diagonal(hrr_[p]) : 0.0);
+    const double pivot = lin_.h_rho[p] + (lambda > 0 ? lambda * lm_diagonal(lin_.h_rho[p]) : 0.0);
     (*s)[p] = pivot > min_pivot ? 1.0 / pivot : 0.0;
   }
   const int n_chunks = num_chunks();
@@ -298,11 +316,11 @@ void NativeWindow::point_schur(double lambda, double min_pivot, Eigen::MatrixXd*
   std::vector<Eigen::VectorXd> cb(n_chunks);
   for_chunks([&](int c) {
     const int p0 = c * kChunkPoints, n = std::min(P_count, p0 + kChunkPoints) - p0;
-    Eigen::MatrixXd W = V_.middleCols(p0, n);
+    Eigen::MatrixXd W = lin_.V.middleCols(p0, n);
     Eigen::VectorXd y(n);
     for (int q = 0; q < n; ++q) {
       W.col(q) *= std::sqrt((*s)[p0 + q]);
-      y(q) = std::sqrt((*s)[p0 + q]) * br_[p0 + q];
+      y(q) = std::sqrt((*s)[p0 + q]) * lin_.b_rho[p0 + q];
     }
     cS[c].setZero(N_, N_);
     cS[c].selfadjointView<Eigen::Lower>().rankUpdate(W);
@@ -565,6 +583,10 @@ WindowSummary WindowOptimizer::optimize_native(std::vector<WindowKeyframe>& kfs,
   const double parameter_tolerance = 1e-8, gradient_tolerance = 1e-10;
   std::string termination = "max iterations";
   int iterations = 0, accepted = 0;
+  NativeWindow::Linearization candidate;
+  std::vector<double> last_sum2;
+  std::vector<int> last_used;
+  bool stats_from_last = false;  // outlier statistics of x from the last cost pass (else from w's linearisation)
   bool done = max_gradient(b) <= gradient_tolerance;
   if (done) termination = "gradient tolerance";
   while (!done && iterations < options_.max_iterations) {
@@ -593,9 +615,21 @@ WindowSummary WindowOptimizer::optimize_native(std::vector<WindowKeyframe>& kfs,
         break;
       }
       const NativeWindow::State y = plus(x, w, step.dx, step.drho, K, C);
-      const auto te = Clock::now();
-      const double new_cost = w.cost(y) + prob.prior_cost(y, K, C);
-      sum.evaluate_ms += ms_since(te);
+      // The candidate is linearised at once (its cost comes with it, the same sum in the same
+      // order), so an accepted step needs no second pass; in the last iteration only its cost
+      // and outlier statistics are needed.
+      const bool last = iterations == options_.max_iterations;
+      double new_cost;
+      if (last) {
+        const auto te = Clock::now();
+        new_cost = w.cost(y, &last_sum2, &last_used) + prob.prior_cost(y, K, C);
+        sum.evaluate_ms += ms_since(te);
+      } else {
+        const auto tl = Clock::now();
+        w.linearize(y, &candidate);
+        sum.linearize_ms += ms_since(tl);
+        new_cost = candidate.cost + prob.prior_cost(y, K, C);
+      }
       const double actual = cost - new_cost;
       if (std::isfinite(new_cost) && std::abs(actual) <= options_.function_tolerance * cost) {
         termination = "function tolerance";
@@ -608,7 +642,15 @@ WindowSummary WindowOptimizer::optimize_native(std::vector<WindowKeyframe>& kfs,
         ++accepted;
         radius = std::min(max_radius, radius / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * ratio - 1.0, 3)));
         decrease_factor = 2.0;
-        cost = linearize(x, &H, &b);
+        cost = new_cost;
+        if (last) {
+          stats_from_last = true;
+          break;
+        }
+        w.swap_linearization(&candidate);
+        H = w.H();
+        b = w.b();
+        prob.add_priors(x, K, C, &H, &b);
         if (max_gradient(b) <= gradient_tolerance) {
           termination = "gradient tolerance";
           break;
@@ -639,28 +681,12 @@ WindowSummary WindowOptimizer::optimize_native(std::vector<WindowKeyframe>& kfs,
       for (int c = 0; c < C; ++c) kfs[k].affine[c] = {x.ab[(k * C + c) * 2], x.ab[(k * C + c) * 2 + 1]};
     }
     for (size_t p = 0; p < w.points().size(); ++p) pts[w.points()[p].index].rho = x.rho[p];
-    // Per-point pattern RMS (weights divided out) over the blocks that still evaluate.
+    // Per-point pattern RMS (weights divided out) over the blocks that still evaluate at x, from
+    // the pass that evaluated x.
     const auto to = Clock::now();
     const int P_count = static_cast<int>(w.points().size());
-    std::vector<double> sum2(P_count, 0.0);
-    std::vector<int> used(P_count, 0);
-    const auto frames = w.camera_frames(x);
-    w.for_chunks([&](int c) {
-      const int end = std::min(P_count, (c + 1) * NativeWindow::kChunkPoints);
-      for (int p = c * NativeWindow::kChunkPoints; p < end; ++p) {
-        const auto& P = w.points()[p];
-        for (int t = 0; t < P.num_targets; ++t) {
-          double r[kPatternSize];
-          if (!w.residual(p, t, x, frames, r)) continue;
-          if (std::all_of(r, r + kPatternSize, [](double v) { return v == 0.0; })) continue;
-          for (int k = 0; k < kPatternSize; ++k) {
-            const double u = r[k] / P.base.sqrt_weight[k];
-            sum2[p] += u * u;
-          }
-          ++used[p];
-        }
-      }
-    });
+    const std::vector<double>& sum2 = stats_from_last ? last_sum2 : w.linearization().sum2;
+    const std::vector<int>& used = stats_from_last ? last_used : w.linearization().used;
     for (int p = 0; p < P_count; ++p) {
       WindowPoint& wp = pts[w.points()[p].index];
       wp.num_residuals = used[p];

@@ -64,16 +64,29 @@ class NativeWindow {
   bool affine_used(int k, int c) const { return affine_used_[k * C_ + c] != 0; }
   const State& initial_state() const { return x0_; }
 
-  // Photometric part at x: cost (1/2 sum of Huber), H_xx, b_x, and per point v, H_rho,rho, b_rho.
-  void linearize(const State& x);
-  // Photometric cost only.
-  double cost(const State& x) const;
-  double photometric_cost() const { return cost_; }
-  const Eigen::MatrixXd& H() const { return H_; }
-  const Eigen::VectorXd& b() const { return b_; }
-  const Eigen::MatrixXd& V() const { return V_; }      // N x points
-  const std::vector<double>& h_rho() const { return hrr_; }
-  const std::vector<double>& b_rho() const { return br_; }
+  // Photometric part at a state: cost (1/2 sum of Huber), H_xx, b_x, and per point v, H_rho,rho,
+  // b_rho, and the outlier statistics (sum of squared unweighted residuals over the blocks that
+  // evaluate, and their count).
+  struct Linearization {
+    double cost = 0;
+    Eigen::MatrixXd H, V;  // N x N, N x points
+    Eigen::VectorXd b;
+    std::vector<double> h_rho, b_rho, sum2;
+    std::vector<int> used;
+  };
+  void linearize(const State& x) { linearize(x, &lin_); }
+  void linearize(const State& x, Linearization* out) const;
+  // Makes `other` the current linearisation (and the current one `other`).
+  void swap_linearization(Linearization* other) { std::swap(lin_, *other); }
+  // Photometric cost only, with the outlier statistics if asked.
+  double cost(const State& x, std::vector<double>* sum2 = nullptr, std::vector<int>* used = nullptr) const;
+  double photometric_cost() const { return lin_.cost; }
+  const Eigen::MatrixXd& H() const { return lin_.H; }
+  const Eigen::VectorXd& b() const { return lin_.b; }
+  const Eigen::MatrixXd& V() const { return lin_.V; }
+  const std::vector<double>& h_rho() const { return lin_.h_rho; }
+  const std::vector<double>& b_rho() const { return lin_.b_rho; }
+  const Linearization& linearization() const { return lin_; }
 
   // sum over points of v v^T s_p and v b_rho s_p with s_p = 1 / (H_rho,rho + damping(H_rho,rho))
   // (s_p = 0 where the pivot is not above min_pivot): the points' share of the Schur complement.
@@ -116,14 +129,7 @@ class NativeWindow {
   std::vector<char> affine_used_;
   int temporal_blocks_ = 0, stereo_blocks_ = 0;
   State x0_;
-  // Linearisation.
-  double cost_ = 0;
-  Eigen::MatrixXd H_, V_;
-  Eigen::VectorXd b_;
-  std::vector<double> hrr_, br_;
-  std::vector<Eigen::MatrixXd> chunk_H_;
-  std::vector<Eigen::VectorXd> chunk_b_;
-  std::vector<double> chunk_cost_;
+  Linearization lin_;  // the current one
 };
 
 }  // namespace mcvo::vo::detail
