@@ -127,6 +127,7 @@ void read_tracker(ConfigReader& c, TrackerOptions& t) {
          -100, 100);
   c.read("coarse_screen_iterations", t.coarse_screen_iterations, "LM iterations per hypothesis on the coarsest level", 0, 50);
   c.read("max_step_m", t.max_step_m, "translation away from the initial guess (prediction) beyond which tracking diverged", 1e-9);
+  c.read("converged_px", t.converged_px, "a level stops when its step moves the points by less (level pixels)", 1e-6, 10);
 }
 
 void read_keyframes(ConfigReader& c, KeyframeOptions& k) {

@@ -74,6 +74,7 @@ struct TrackerOptions {
   std::vector<double> start_speeds_mps = {-5, 2.5, 5, 10, 15, 20, 30};
   int coarse_screen_iterations = 3;    // LM iterations per hypothesis on the coarsest level
   double max_step_m = 3.0;             // moving this far from the prediction is divergence
+  double converged_px = 0.05;          // a level stops when its step moves the points by less (level px)
   std::string check() const;
 };
 

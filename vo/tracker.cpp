@@ -570,14 +570,14 @@ Tracker::Accum Tracker::optimize_level(int level, const FramePyramids& target, T
     A.diagonal().array() += 1e-9;
     const Eigen::VectorXd dx = A.ldlt().solve(-cur.b);
     if (!dx.allFinite()) break;
-    // Converged when the step moves the points by less than kConvergedPx level pixels (rotation
+    // Converged when the step moves the points by less than tracker.converged_px level pixels (rotation
     // by f |w|, translation by f rho_mean |v|) and changes no gain by more than 0.1 % and no
     // offset by more than 0.05 intensity units: further iterations only cost time. (The old
     // test, |dx| < 1e-4 with metres, radians and intensity offsets in one norm, held the
     // translation to ~0.003 px and b to 1e-3 and ran every level to its iteration limit.)
     const double f = level < static_cast<int>(focal_.size()) ? focal_[level] : 1.0;
     const double moved = f * (dx.segment<3>(3).norm() + rho_mean_ * dx.head<3>().norm());
-    bool small = moved < kConvergedPx;
+    bool small = moved < opt_.converged_px;
     for (int c = 0; c < rig_.size() && small; ++c)
       small = std::abs(dx(6 + 2 * c)) < 1e-3 && std::abs(dx(7 + 2 * c)) < 0.05;
     TrackState cand = apply(*s, dx);

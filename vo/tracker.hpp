@@ -155,7 +155,6 @@ class Tracker {
   mutable std::vector<long> evaluations_;
   std::vector<double> focal_;  // per level: the largest fx, fy of the cameras
   double rho_mean_ = 0;        // mean inverse distance of the level-0 points
-  static constexpr double kConvergedPx = 0.05;
 };
 
 }  // namespace mcvo::vo
