@@ -1,13 +1,7 @@
-set(MCVO_CORE_SOURCES se3.cpp camera.cpp rig.cpp error.cpp config.cpp fs.cpp cpu.cpp
+# Every source is listed: a missing file is a configure error, never a silently smaller build.
+set(MCVO_CORE_SOURCES se3.cpp camera.cpp rig.cpp error.cpp config.cpp fs.cpp cpu.cpp trajectory_io.cpp
   build_info.cpp ${MCVO_BUILD_IDENTITY_SOURCE})
-set(MCVO_CORE_TESTS se3_test.cpp camera_test.cpp rig_test.cpp config_test.cpp fs_test.cpp)
-# trajectory_io is written by the harness work; included once it exists.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/trajectory_io.cpp)
-  list(APPEND MCVO_CORE_SOURCES trajectory_io.cpp)
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/trajectory_io_test.cpp)
-  list(APPEND MCVO_CORE_TESTS trajectory_io_test.cpp)
-endif()
+set(MCVO_CORE_TESTS se3_test.cpp camera_test.cpp rig_test.cpp config_test.cpp fs_test.cpp trajectory_io_test.cpp)
 
 add_library(mcvo_core ${MCVO_CORE_SOURCES})
 add_library(mcvo::core ALIAS mcvo_core)
