@@ -59,6 +59,35 @@ TEST(Association, OneToOneUsesEachStampOnce) {
   EXPECT_EQ(a.t_ns[0], 1'000'000);  // the closest pair wins
 }
 
+// Repeated stamps, as evo (np.argmin): a repeated ground-truth stamp pairs with its first row;
+// repeated estimate rows are each paired on their own; when the estimate is the longer trajectory
+// one estimate pose may serve two ground-truth stamps (no pair is dropped).
+TEST(Association, RepeatedStampsPairAsEvo) {
+  const SE3 a(Quat::Identity(), Vec3(1, 0, 0)), b(Quat::Identity(), Vec3(2, 0, 0));
+  Trajectory gt = {{0, SE3()}, {100'000'000, a}, {100'000'000, b}, {200'000'000, SE3()}};
+  Trajectory est = {{100'000'000, SE3()}, {100'000'000, SE3()}, {101'000'000, SE3()}, {200'000'000, SE3()}};
+  AssociationOptions o;
+  Association r = associate(gt, est, o);
+  ASSERT_EQ(r.size(), 4u);
+  EXPECT_EQ(r.T_world_gt[0].translation(), a.translation());  // the first row of the repeated stamp
+  EXPECT_EQ(r.T_world_gt[1].translation(), a.translation());
+  EXPECT_EQ(r.T_world_gt[2].translation(), a.translation());  // 1 ms after it: still the first row
+  EXPECT_EQ(r.est_index[1], 1u);
+  Trajectory sparse = {{0, SE3()}, {300'000'000, SE3()}};  // 2 gt poses, 4 estimate poses
+  Trajectory dense = {{0, SE3()}, {1'000'000, SE3()}, {2'000'000, SE3()}, {295'000'000, SE3()}};
+  o.max_diff_s = 0.01;
+  r = associate(sparse, dense, o);
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r.est_index[0], 0u);
+  EXPECT_EQ(r.est_index[1], 3u);
+  Trajectory one = {{0, SE3()}, {5'000'000, SE3()}};  // two gt stamps, both nearest to est 0
+  Trajectory est2 = {{2'000'000, SE3()}, {50'000'000, SE3()}, {60'000'000, SE3()}};
+  r = associate(one, est2, o);
+  ASSERT_EQ(r.size(), 2u);  // evo keeps both pairs (the estimate pose is used twice)
+  EXPECT_EQ(r.est_index[0], 0u);
+  EXPECT_EQ(r.est_index[1], 0u);
+}
+
 TEST(Association, InterpolationMatchesExactMotionAndRespectsGap) {
   Trajectory gt = sample(0.0, 10.0, 0.01);
   // A 0.5 s dropout in the ground truth.
