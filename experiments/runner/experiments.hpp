@@ -56,7 +56,7 @@ Report sweep_report(const SweepSpec& spec, const SweepResult& result, const Swee
 std::vector<std::string> make_plots(const SweepSpec& spec, const SweepRunOptions& options);
 
 struct DemoOptions {
-  std::filesystem::path out = "results/demo";
+  std::filesystem::path out = "build/demo";  // outside the tracked tree; --out results/demo refreshes the copy
   std::filesystem::path work;      // "" = <mcvo dir>/work/demo
   std::string scenario;            // "" = experiments/scenarios/default.yaml in the source tree
   bool quick = false;              // smaller and shorter, for a smoke test
