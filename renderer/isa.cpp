@@ -41,20 +41,6 @@ std::string cpu_best_isa() {
   return "sse2";
 }
 
-std::string compiled_baseline_isa() {
-#if defined(__AVX512F__)
-  return "avx512";
-#elif defined(__AVX2__)
-  return "avx2";
-#elif defined(__AVX__)
-  return "avx";
-#elif defined(__SSE4_2__)
-  return "sse4.2";
-#else
-  return "sse2";
-#endif
-}
-
 std::string IsaChoice::summary() const {
   return "embree " + embree + " (" + embree_source + "), shading " + shading + " (" + shading_source +
          "), CPU best " + cpu_best_isa();

@@ -22,9 +22,8 @@ const std::vector<std::string>& shading_isa_names();  // auto sse2 avx2 avx512
 bool cpu_supports_isa(const std::string& name);
 // The best of sse2 .. avx512 this CPU runs.
 std::string cpu_best_isa();
-// The ISA the compiler was allowed to assume for code without its own dispatch (the VO, Eigen):
-// sse2 unless built with MCVO_NATIVE=ON (-march=native).
-std::string compiled_baseline_isa();
+// (The ISA the compiler could assume for code without its own dispatch is the build identity's
+// BuildInfo::baseline_isa, core/build_info.hpp.)
 
 struct IsaChoice {
   std::string embree;     // requested Embree ISA, resolved: never "auto"

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/build_info_json.hpp"
+#include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/fs.hpp"
 #include "core/trajectory_io.hpp"
@@ -109,6 +110,7 @@ struct RunArgs {
   bool max_frames_given = false;
   bool quiet = false;
   bool force = false;
+  bool print_keys = false;
 };
 
 // Frames lost above this fraction earn a warning (stderr and run.json "warnings").
@@ -236,7 +238,7 @@ void run_vo(const RunArgs& a) {
   j["realtime_factor"] = wall > 0 ? duration / wall : 0.0;
   j["peak_rss_mib"] = vo::peak_rss_mib();
   j["binary"] = build_info_json();  // the binary that ran (core/build_info.hpp)
-  j["simd"] = {{"vo_compiled_isa", renderer::compiled_baseline_isa()},
+  j["simd"] = {{"vo_compiled_isa", build_info().baseline_isa},
                {"cpu_best_isa", renderer::cpu_best_isa()},
                {"cpu", cpu_model_name()}};
   // A rendered dataset says which SIMD paths made its images (docs/dataset.md, render.json).
@@ -413,10 +415,11 @@ void bench_track(const BenchArgs& a) {
 void register_run_commands(CLI::App& app, CLI::App& bench) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* run = app.add_subcommand("run", "Run the multi-camera VO on a dataset (EuRoC layout or KITTI)");
-  run->add_option("dataset", args->dataset, "Dataset folder (mcvo render output, EuRoC or KITTI)")->required();
+  run->add_option("dataset", args->dataset, "Dataset folder (mcvo render output, EuRoC or KITTI); required");
   run->add_option("--out", args->out,
-                  "Output folder: trajectory.tum, frames.csv, run.json, poses.txt for a KITTI dataset (a new path; see --force)")
-      ->required();
+                  "Output folder: trajectory.tum, frames.csv, run.json, poses.txt for a KITTI dataset (a new path; "
+                  "see --force); required");
+  run->add_flag("--print-keys", args->print_keys, "Print every vo.yaml key as a Markdown table and exit");
   run->add_flag("--force", args->force, "Replace an earlier `mcvo run` output at --out / --overlays");
   run->add_option("--config", args->config, "vo.yaml with option overrides (experiments/configs/vo.yaml)");
   run->add_option("--cameras", args->cameras, "Subset of the rig, e.g. 0,1 (default: all)");
@@ -431,6 +434,12 @@ void register_run_commands(CLI::App& app, CLI::App& bench) {
       "130 / 143 interrupted by SIGINT / SIGTERM (partial output removed). More than 10 % of frames lost: "
       "a warning on stderr and in run.json \"warnings\".");
   run->callback([args, max_frames] {
+    if (args->print_keys) {
+      std::cout << markdown_key_table(vo::vo_key_docs());
+      return;
+    }
+    if (args->dataset.empty()) throw InputError("mcvo run", 0, "dataset", "a dataset folder (mcvo run DATASET --out DIR)");
+    if (args->out.empty()) throw InputError("mcvo run", 0, "--out", "an output folder (mcvo run DATASET --out DIR)");
     args->max_frames_given = max_frames->count() > 0;
     run_vo(*args);
   });
