@@ -161,6 +161,10 @@ void register_experiment_commands(CLI::App& app, CLI::App& bench) {
   e2e->add_option("--work", *ba_work, "Folder for the dataset and runs (default: <mcvo dir>/work/bench-e2e)");
   e2e->add_option("--cameras", *ba_counts, "Camera counts (first N cameras)")->capture_default_str();
   e2e->add_option("--set", ba->set, "Scenario override key=value");
+  e2e->add_option("--vo-set", ba->vo_set, "VO override for every run, e.g. --vo-set mapper.threaded=true");
+  e2e->add_option("--repeat", ba->repeat, "Runs per camera count; the table shows medians")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 20));
   e2e->add_option("--mcvo", *ba_mcvo, "Executable for every step (default: this mcvo)");
   e2e->add_flag("--force", *ba_force, "Write into an existing --out / --work folder that is not an earlier bench e2e's");
   e2e->add_option("--scenario", ba->scenario, "Scenario file (default experiments/scenarios/default.yaml)");
@@ -176,6 +180,8 @@ void register_experiment_commands(CLI::App& app, CLI::App& bench) {
     ro.progress = &std::cerr;
     ro.command_line = "mcvo bench e2e --out " + ba->out.string() + " --cameras " + *ba_counts;
     for (const auto& s : ba->set) ro.command_line += " --set " + s;
+    for (const auto& s : ba->vo_set) ro.command_line += " --vo-set " + s;
+    ro.command_line += " --repeat " + std::to_string(ba->repeat);
     exit_if_failed(runner::run_bench_e2e(*ba, ro), "bench e2e");
   });
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
@@ -445,6 +446,7 @@ std::string BenchOptions::check() const {
   for (int c : camera_counts) {
     if (c < 1 || c > 10) return "camera_counts must be in [1, 10] (surround-5x2), got " + std::to_string(c);
   }
+  if (repeat < 1 || repeat > 20) return "repeat must be in [1, 20], got " + std::to_string(repeat);
   return "";
 }
 
@@ -738,13 +740,72 @@ SweepSpec bench_spec(const BenchOptions& o) {
   s.set = {"rig.preset=surround-5x2"};
   s.set.insert(s.set.end(), o.set.begin(), o.set.end());
   s.scenarios = {ScenarioVariant{"default", "", {}}};
+  s.vo_set = o.vo_set;
   s.camera_sets.clear();
+  // One camera set per (count, repetition): "4.r1", "4.r2", ... run one after another.
   for (int c : o.camera_counts) {
-    CameraSet cs{std::to_string(c), {}};
-    for (int i = 0; i < c; ++i) cs.cameras.push_back(i);
-    s.camera_sets.push_back(cs);
+    for (int rep = 1; rep <= o.repeat; ++rep) {
+      CameraSet cs{std::to_string(c) + ".r" + std::to_string(rep), {}};
+      for (int i = 0; i < c; ++i) cs.cameras.push_back(i);
+      s.camera_sets.push_back(cs);
+    }
   }
   return s;
+}
+
+namespace {
+
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  if (v.empty()) return std::nan("");
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+Table bench_e2e_table(const std::vector<ResultRow>& rows) {
+  // Rows of one camera count, in the order of the counts.
+  std::vector<std::string> counts;
+  std::map<std::string, std::vector<const ResultRow*>> by_count;
+  for (const auto& r : rows) {
+    const std::string n = r.keys.at("num_cameras");
+    if (!by_count.count(n)) counts.push_back(n);
+    by_count[n].push_back(&r);
+  }
+  auto values = [](const std::vector<const ResultRow*>& rs, const std::string& key) {
+    std::vector<double> v;
+    for (const ResultRow* r : rs) {
+      const auto it = r->values.find(key);
+      if (it != r->values.end() && std::isfinite(it->second)) v.push_back(it->second);
+    }
+    return v;
+  };
+  Table t;
+  t.header = {"cameras", "runs", "realtime_factor", "realtime_factor_min", "realtime_factor_max", "vo_wall_s",
+              "cost_ratio", "input_duration_s", "track_ms_mean", "peak_rss_mb", "success_rate", "ate_trans_rmse_m",
+              "status"};
+  double base_wall = std::nan("");
+  for (const std::string& n : counts) {
+    const auto& rs = by_count[n];
+    const std::vector<double> rtf = values(rs, "realtime_factor"), wall = values(rs, "vo_wall_s");
+    const std::vector<double> peak = values(rs, "peak_rss_mb");
+    const double wall_median = median_of(wall);
+    if (std::isnan(base_wall)) base_wall = wall_median;
+    int ok = 0;
+    for (const ResultRow* r : rs) ok += r->keys.at("status") == "ok";
+    t.rows.push_back({n, std::to_string(rs.size()), format_value(median_of(rtf)),
+                      format_value(rtf.empty() ? std::nan("") : *std::min_element(rtf.begin(), rtf.end())),
+                      format_value(rtf.empty() ? std::nan("") : *std::max_element(rtf.begin(), rtf.end())),
+                      format_value(wall_median), format_value(wall_median / base_wall),
+                      format_value(median_of(values(rs, "input_duration_s"))),
+                      format_value(median_of(values(rs, "track_ms_mean"))),
+                      format_value(peak.empty() ? std::nan("") : *std::max_element(peak.begin(), peak.end())),
+                      format_value(median_of(values(rs, "success_rate"))),
+                      format_value(median_of(values(rs, "ate_trans_rmse_m"))),
+                      ok == static_cast<int>(rs.size()) ? "ok" : std::to_string(rs.size() - ok) + " failed"});
+  }
+  return t;
 }
 
 int run_bench_e2e(const BenchOptions& o, const SweepRunOptions& base) {
@@ -772,16 +833,7 @@ int run_bench_e2e(const BenchOptions& o, const SweepRunOptions& base) {
   const std::string load_before = loadavg();
   SweepResult res = execute_sweep(spec, ro);
   const std::string load_after = loadavg();
-  Table t;
-  t.header = {"cameras", "realtime_factor", "vo_wall_s", "input_duration_s", "track_ms_mean", "peak_rss_mb",
-              "success_rate", "ate_trans_rmse_m", "status"};
-  for (const auto& r : res.rows) {
-    t.rows.push_back({r.keys.at("num_cameras"), format_value(r.values.at("realtime_factor")),
-                      format_value(r.values.at("vo_wall_s")), format_value(r.values.at("input_duration_s")),
-                      format_value(r.values.at("track_ms_mean")), format_value(r.values.at("peak_rss_mb")),
-                      format_value(r.values.at("success_rate")), format_value(r.values.at("ate_trans_rmse_m")),
-                      r.keys.at("status")});
-  }
+  const Table t = bench_e2e_table(res.rows);
   fs::create_directories(o.out);
   write_file_atomic(o.out / "e2e.csv", to_csv(t));
   Report rep;
@@ -796,16 +848,22 @@ int run_bench_e2e(const BenchOptions& o, const SweepRunOptions& base) {
                       load_before + ", after: " + load_after +
                       " (a load above the core count means other processes shared the cores and the RTF is lower "
                       "than on an idle machine).");
+  std::string vo_overrides;
+  for (const auto& s : spec.vo_set) vo_overrides += (vo_overrides.empty() ? "" : " ") + s;
   rep.intro.push_back("One dataset is rendered from `" + fs::path(spec.scenario).filename().string() + "` with `" +
-                      overrides + "`; `mcvo run` then processes the first N cameras of it, one run at a time with "
-                      "nothing else started by the benchmark. RTF is the real-time factor `mcvo run` reports in run.json; "
-                      "peak memory is the child's maximum resident set (getrusage); track ms is the mean of "
-                      "frames.csv track_ms.");
+                      overrides + "`; `mcvo run` (" +
+                      (vo_overrides.empty() ? std::string("default VO options") : "`--set " + vo_overrides + "`") +
+                      ") then processes the first N cameras of it " + std::to_string(o.repeat) +
+                      " time(s), one run at a time with nothing else started by the benchmark. RTF is the median of "
+                      "the runs' real-time factors (`mcvo run`'s run.json; min and max beside it); cost is the median "
+                      "VO wall time relative to the first camera count's; peak memory is the largest of the runs' "
+                      "maximum resident sets (getrusage); track ms is the median of the runs' mean frames.csv "
+                      "track_ms; success and ATE are medians.");
   ReportSection sec;
   sec.title = "Results";
   sec.tables.push_back(select_columns(t, t.header,
-                                      {"cameras", "RTF", "VO wall s", "input s", "track ms", "peak MB", "success",
-                                       "ATE m", "status"}));
+                                      {"cameras", "runs", "RTF", "RTF min", "RTF max", "VO wall s", "cost", "input s",
+                                       "track ms", "peak MB", "success", "ATE m", "status"}));
   sec.table_captions.push_back("");
   rep.sections.push_back(sec);
   write_report(rep, o.out);

@@ -77,9 +77,14 @@ struct BenchOptions {
   std::string scenario;        // "" = default scenario
   std::vector<int> camera_counts = {2, 4, 6, 8, 10};
   std::vector<std::string> set;  // scenario overrides (after rig.preset=surround-5x2)
+  std::vector<std::string> vo_set;  // `mcvo run --set` overrides, e.g. mapper.threaded=true
+  int repeat = 3;                   // runs per camera count; the table shows their median
   std::string check() const;
 };
 SweepSpec bench_spec(const BenchOptions& options);
+// One row per camera count from the runs' rows (repeat runs each): medians, RTF range, cost
+// relative to the first count, the largest peak memory (e2e.csv, the README's table).
+Table bench_e2e_table(const std::vector<ResultRow>& rows);
 // Renders once, runs each camera count one after another (no other job running) and writes
 // out/{e2e.csv, README.md, index.html}. Returns the number of failed jobs.
 int run_bench_e2e(const BenchOptions& options, const SweepRunOptions& run_options);

@@ -1,9 +1,11 @@
 #include "experiments/runner/sweep.hpp"
 
 #include <cstdlib>
+#include <algorithm>
 #include <set>
 
 #include "core/test_support.hpp"
+#include "experiments/runner/experiments.hpp"
 
 namespace fs = std::filesystem;
 using mcvo::test::TempDir;
@@ -355,6 +357,60 @@ TEST(SweepFile, ReportTargetsAreReadAndCheckedWithTheirKey) {
   test::expect_input_error([&] { load_sweep(f); }, {"s.yaml", "report.targets[0].where", "seed"});
   // The shipped loop500 sweep checks issue #6's goals.
   EXPECT_GE(load_sweep((test::source_dir() / "experiments/sweeps/loop500.yaml").string()).report.targets.size(), 4u);
+}
+
+}  // namespace
+}  // namespace mcvo::runner
+
+namespace mcvo::runner {
+namespace {
+
+// bench e2e: each camera count runs `repeat` times, with the VO overrides.
+TEST(BenchE2e, SpecRepeatsEachCameraCountWithTheVoOverrides) {
+  BenchOptions o;
+  o.camera_counts = {2, 4};
+  o.repeat = 3;
+  o.vo_set = {"mapper.threaded=true"};
+  const SweepSpec s = bench_spec(o);
+  ASSERT_EQ(s.camera_sets.size(), 6u);
+  EXPECT_EQ(s.camera_sets[0].name, "2.r1");
+  EXPECT_EQ(s.camera_sets[5].name, "4.r3");
+  EXPECT_EQ(s.camera_sets[5].cameras, (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_EQ(s.vo_set, o.vo_set);
+  o.repeat = 0;
+  EXPECT_NE(o.check().find("repeat"), std::string::npos);
+}
+
+// One row per count: the median of the runs (odd and even counts), the RTF range, the cost
+// relative to the first count, the largest peak memory, and how many runs failed.
+TEST(BenchE2e, TableTakesMediansPerCameraCount) {
+  auto row = [](const std::string& n, double rtf, double wall, double peak, const std::string& status) {
+    ResultRow r;
+    r.keys = {{"num_cameras", n}, {"status", status}};
+    r.values = {{"realtime_factor", rtf}, {"vo_wall_s", wall}, {"peak_rss_mb", peak}, {"input_duration_s", 3.0},
+                {"track_ms_mean", wall}, {"success_rate", 1.0}, {"ate_trans_rmse_m", 0.01}};
+    return r;
+  };
+  const std::vector<ResultRow> rows = {row("2", 1.0, 3.0, 100, "ok"), row("2", 1.5, 2.0, 120, "ok"),
+                                       row("2", 0.5, 6.0, 110, "ok"), row("4", 0.4, 7.0, 200, "ok"),
+                                       row("4", 0.6, 5.0, 210, "failed:run")};
+  const Table t = bench_e2e_table(rows);
+  ASSERT_EQ(t.rows.size(), 2u);
+  auto cell = [&](size_t r, const std::string& col) {
+    const size_t c = std::find(t.header.begin(), t.header.end(), col) - t.header.begin();
+    return t.rows[r].at(c);
+  };
+  EXPECT_EQ(cell(0, "runs"), "3");
+  EXPECT_DOUBLE_EQ(std::stod(cell(0, "realtime_factor")), 1.0);
+  EXPECT_DOUBLE_EQ(std::stod(cell(0, "realtime_factor_min")), 0.5);
+  EXPECT_DOUBLE_EQ(std::stod(cell(0, "realtime_factor_max")), 1.5);
+  EXPECT_DOUBLE_EQ(std::stod(cell(0, "vo_wall_s")), 3.0);
+  EXPECT_DOUBLE_EQ(std::stod(cell(0, "cost_ratio")), 1.0);
+  EXPECT_DOUBLE_EQ(std::stod(cell(0, "peak_rss_mb")), 120);
+  EXPECT_EQ(cell(0, "status"), "ok");
+  EXPECT_DOUBLE_EQ(std::stod(cell(1, "realtime_factor")), 0.5);  // even count: mean of the middle two
+  EXPECT_DOUBLE_EQ(std::stod(cell(1, "cost_ratio")), 2.0);       // median 6 s against 3 s
+  EXPECT_EQ(cell(1, "status"), "1 failed");
 }
 
 }  // namespace
