@@ -150,15 +150,6 @@ std::vector<NativeWindow::CameraFrame> NativeWindow::camera_frames(const State& 
   return out;
 }
 
-bool NativeWindow::residual(int p, int t, const State& x, const std::vector<CameraFrame>& frames, double* r) const {
-  const Point& P = points_[p];
-  PhotometricTerm term = P.base;
-  Lin lin;
-  if (!eval(P, targets_[P.first_target + t], x, frames, x.rho[p], &term, false, &lin)) return false;
-  std::copy(lin.r.data(), lin.r.data() + kPatternSize, r);
-  return true;
-}
-
 // The outlier test's share of one block: its unweighted squared residuals, unless it left the
 // image (all zero, as a Ceres block that could not evaluate).
 void add_outlier_statistics(const NativeWindow::Point& P, const Vec8& r, double* sum2, int* used) {

@@ -93,8 +93,6 @@ class NativeWindow {
   void point_schur(double lambda, double min_pivot, Eigen::MatrixXd* S, Eigen::VectorXd* bs,
                    std::vector<double>* s) const;
 
-  // Residuals of point p's target t (of the point's list) at x without Jacobians; false if the
-  // block does not evaluate (left the image).
   // Camera frames of a state, per keyframe-camera (k * C + c): computed once per pass instead of
   // per block (the same products as linearize_temporal, so the same numbers).
   struct CameraFrame {
@@ -102,7 +100,6 @@ class NativeWindow {
     Vec3 t_world_cam, t_cam_world;
   };
   std::vector<CameraFrame> camera_frames(const State& x) const;
-  bool residual(int p, int t, const State& x, const std::vector<CameraFrame>& frames, double* r) const;
 
   // Runs fn(chunk) for every chunk, over num_threads threads.
   template <typename F>

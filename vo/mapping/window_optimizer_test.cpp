@@ -70,6 +70,14 @@ TEST(WindowOptimizer, OptionsCheckNamesField) {
   o.linear_solver = "dense_qr";
   EXPECT_NE(o.check().find("linear_solver"), std::string::npos);
   EXPECT_THROW(WindowOptimizer(stereo_rig(), o), std::invalid_argument);
+  o = WindowOptions{};
+  EXPECT_EQ(o.solver, "native");
+  o.solver = "gauss";
+  EXPECT_NE(o.check().find("window.solver"), std::string::npos);
+  WindowOptimizer opt(stereo_rig(), WindowOptions{});
+  EXPECT_THROW(opt.set_solver("gauss"), std::invalid_argument);
+  opt.set_solver("ceres");
+  EXPECT_EQ(opt.options().solver, "ceres");
 }
 
 // Illumination of the Jacobian test: none, a lamp at each camera centre, the rig's own lamps.
