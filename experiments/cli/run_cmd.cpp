@@ -20,6 +20,8 @@
 #include "core/fs.hpp"
 #include "core/trajectory_io.hpp"
 #include "experiments/cli/commands.hpp"
+#include "experiments/runner/experiments.hpp"
+#include "experiments/runner/stats.hpp"
 #include "renderer/isa.hpp"
 #include "sim/dataset.hpp"
 #include "vo/options.hpp"
@@ -288,6 +290,8 @@ void run_vo(const RunArgs& a) {
 
 struct BenchArgs {
   std::string dataset;
+  std::string out;  // also write the report here (Markdown)
+  bool force = false;
   std::vector<std::string> sets;
   int frames = 30;
   std::string counts = "1,2,4,8";
@@ -302,14 +306,16 @@ double load_average() {
   return f ? l : -1.0;
 }
 
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 void bench_track(const BenchArgs& a) {
+  if (!a.out.empty()) {
+    OutputRules rules;
+    rules.command = "bench track";
+    rules.inputs = {a.dataset};
+    rules.force = a.force;
+    rules.flag = "--out";
+    check_output_file(a.out, rules);
+  }
+  std::ostringstream os;  // the report: printed, and written to --out
   vo::VoOptions options = vo::load_vo_options("", a.sets);
   // The tracker alone: the window optimizer is timed by `mcvo run` (run.json mapper_total).
   options.mapper.enabled = false;
@@ -345,17 +351,17 @@ void bench_track(const BenchArgs& a) {
   }
   if (a.repeat < 1) throw InputError("", 0, "--repeat", "an integer >= 1, got " + std::to_string(a.repeat));
   const BuildInfo& b = build_info();
-  std::cout << "mcvo bench track: " << frames.size() << " frames from " << source << "; keyframe depths from "
+  os << "mcvo bench track: " << frames.size() << " frames from " << source << "; keyframe depths from "
             << options.depth.source << "; " << a.repeat << " runs per row\n"
             << "binary " << b.source() << "; cpu " << cpu_model_name() << ", VO compiled for " << b.baseline_isa << " (CPU best "
             << renderer::cpu_best_isa() << "); load average " << load_average() << " before\n";
-  std::cout << "| cameras | track median (ms) | track p95 (ms) | per camera (ms) | per camera CPU (ms) | "
+  os << "| cameras | track median (ms) | track p95 (ms) | per camera (ms) | per camera CPU (ms) | "
                "hypotheses / frame | lost |\n"
             << "|---:|---:|---:|---:|---:|---:|---:|\n";
   std::vector<std::string> evaluation_lines;
   for (int n : counts) {
     if (n > rig.size()) {
-      std::cout << "| " << n << " | (rig has " << rig.size() << " cameras) | | | | | |\n";
+      os << "| " << n << " | (rig has " << rig.size() << " cameras) | | | | | |\n";
       continue;
     }
     std::vector<int> idx(n);
@@ -388,11 +394,11 @@ void bench_track(const BenchArgs& a) {
       run_cpu.push_back(stats_of(cpu).mean);
       all_ms.insert(all_ms.end(), ms.begin(), ms.end());
     }
-    const double wall = median_of(run_wall), cpu = median_of(run_cpu);
+    const double wall = runner::median(run_wall), cpu = runner::median(run_cpu);
     char line[240];
     std::snprintf(line, sizeof line, "| %d | %.2f | %.2f | %.2f | %.2f | %.2f | %d |", n, wall, stats_of(all_ms).p95,
                   wall / n, cpu / n, tracked > 0 ? static_cast<double>(hyps) / tracked : 0.0, lost);
-    std::cout << line << "\n";
+    os << line << "\n";
     std::string per_level;
     for (size_t l = 0; l < evals.size(); ++l) {
       char e[48];
@@ -402,14 +408,22 @@ void bench_track(const BenchArgs& a) {
     if (!per_level.empty()) evaluation_lines.push_back("  " + std::to_string(n) + " cameras: " + per_level);
   }
   if (!evaluation_lines.empty()) {
-    std::cout << "energy evaluations per tracked frame by pyramid level (first run):\n";
-    for (const auto& l : evaluation_lines) std::cout << l << "\n";
+    os << "energy evaluations per tracked frame by pyramid level (first run):\n";
+    for (const auto& l : evaluation_lines) os << l << "\n";
   }
-  std::cout << "(one thread; track time = pyramids + alignment incl. hypotheses, without keyframe creation; "
+  os << "(one thread; track time = pyramids + alignment incl. hypotheses, without keyframe creation; "
                "CPU = the thread's CPU clock; lost = frames lost in the last run. Target <= 3 ms per camera.)\n"
             << "load average " << load_average() << " after\n";
+  std::cout << os.str();
+  if (!a.out.empty()) {
+    std::string command = "mcvo bench track";
+    if (!a.dataset.empty()) command += " --dataset " + a.dataset;
+    command += " --frames " + std::to_string(a.frames) + " --counts " + a.counts + " --repeat " + std::to_string(a.repeat);
+    for (const auto& s : a.sets) command += " --set " + s;
+    write_file_atomic(a.out, "# Tracker benchmark: time per multi-frame by camera count\n\nWritten by `" + command +
+                                 " --out " + a.out + "` on " + runner::utc_now() + ".\n\n```\n" + os.str() + "```\n");
+  }
 }
-
 }  // namespace
 
 void register_run_commands(CLI::App& app, CLI::App& bench) {
@@ -450,6 +464,8 @@ void register_run_commands(CLI::App& app, CLI::App& bench) {
                "for rendered day frames make a dataset with `mcvo render SCENARIO --out DIR` "
                "(8 cameras: --set rig.preset=surround-4x2) and pass --dataset DIR");
   bt->add_option("--dataset", bargs->dataset, "Rendered dataset (needs >= 8 cameras for the 8-camera row)");
+  bt->add_option("--out", bargs->out, "Also write the report to this Markdown file (e.g. results/bench/track.md)");
+  bt->add_flag("--force", bargs->force, "Replace an earlier `mcvo bench track` report at --out");
   bt->add_option("--frames", bargs->frames, "Frames per camera count (default 30)");
   bt->add_option("--counts", bargs->counts, "Camera counts (default 1,2,4,8)");
   bt->add_option("--repeat", bargs->repeat, "Runs per camera count; the row reports their median (default 3)");

@@ -34,7 +34,6 @@
 namespace fs = std::filesystem;
 
 namespace mcvo::runner {
-namespace {
 
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
@@ -42,6 +41,8 @@ std::string utc_now() {
   std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", std::gmtime(&t));
   return buf;
 }
+
+namespace {
 
 std::string capture(const std::string& shell_command) {
   std::string out;
@@ -753,17 +754,6 @@ SweepSpec bench_spec(const BenchOptions& o) {
   return s;
 }
 
-namespace {
-
-double median_of(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  if (v.empty()) return std::nan("");
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-}  // namespace
-
 Table bench_e2e_table(const std::vector<ResultRow>& rows) {
   // Rows of one camera count, in the order of the counts.
   std::vector<std::string> counts;
@@ -790,19 +780,19 @@ Table bench_e2e_table(const std::vector<ResultRow>& rows) {
     const auto& rs = by_count[n];
     const std::vector<double> rtf = values(rs, "realtime_factor"), wall = values(rs, "vo_wall_s");
     const std::vector<double> peak = values(rs, "peak_rss_mb");
-    const double wall_median = median_of(wall);
+    const double wall_median = median(wall);
     if (std::isnan(base_wall)) base_wall = wall_median;
     int ok = 0;
     for (const ResultRow* r : rs) ok += r->keys.at("status") == "ok";
-    t.rows.push_back({n, std::to_string(rs.size()), format_value(median_of(rtf)),
+    t.rows.push_back({n, std::to_string(rs.size()), format_value(median(rtf)),
                       format_value(rtf.empty() ? std::nan("") : *std::min_element(rtf.begin(), rtf.end())),
                       format_value(rtf.empty() ? std::nan("") : *std::max_element(rtf.begin(), rtf.end())),
                       format_value(wall_median), format_value(wall_median / base_wall),
-                      format_value(median_of(values(rs, "input_duration_s"))),
-                      format_value(median_of(values(rs, "track_ms_mean"))),
+                      format_value(median(values(rs, "input_duration_s"))),
+                      format_value(median(values(rs, "track_ms_mean"))),
                       format_value(peak.empty() ? std::nan("") : *std::max_element(peak.begin(), peak.end())),
-                      format_value(median_of(values(rs, "success_rate"))),
-                      format_value(median_of(values(rs, "ate_trans_rmse_m"))),
+                      format_value(median(values(rs, "success_rate"))),
+                      format_value(median(values(rs, "ate_trans_rmse_m"))),
                       ok == static_cast<int>(rs.size()) ? "ok" : std::to_string(rs.size() - ok) + " failed"});
   }
   return t;

@@ -91,6 +91,8 @@ int run_bench_e2e(const BenchOptions& options, const SweepRunOptions& run_option
 
 // The source tree this binary was built from (for default scenario and script paths).
 std::filesystem::path source_dir();
+// "2026-12-20 02:30 UTC": when a report was written.
+std::string utc_now();
 // One paragraph describing CPU, cores, memory and OS (the compiler is in the binary's identity).
 std::string machine_description();
 // The identity of an mcvo executable as (BuildInfo::id(), the "binary" JSON object as text): this

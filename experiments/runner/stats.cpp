@@ -1,5 +1,6 @@
 #include "experiments/runner/stats.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -85,6 +86,14 @@ std::string format_mean_interval(const MeanInterval& m) {
   if (m.n == 0 || !std::isfinite(m.mean)) return "";
   if (m.n == 1) return sig(m.mean, 4) + " (n=1)";
   return sig(m.mean, 4) + " ± " + sig(m.half_width, 2);
+}
+
+double median(std::vector<double> values) {
+  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return !std::isfinite(v); }), values.end());
+  if (values.empty()) return std::nan("");
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
 }  // namespace mcvo::runner

@@ -25,6 +25,9 @@ struct MeanInterval {
 // Mean and 95 % Student-t interval of the finite values (NaN values are skipped).
 MeanInterval mean_interval_95(const std::vector<double>& values);
 
+// The median of the finite values (the mean of the middle two for an even count); NaN when none.
+double median(std::vector<double> values);
+
 // "0.63 ± 0.12" (both to `digits` significant digits of the mean's scale), "0.63 (n=1)", or ""
 // when n = 0.
 std::string format_mean_interval(const MeanInterval& m);

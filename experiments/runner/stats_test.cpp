@@ -78,3 +78,16 @@ TEST(Stats, LargeMeanSmallSpreadKeepsItsPrecision) {
 
 }  // namespace
 }  // namespace mcvo::runner
+
+namespace mcvo::runner {
+namespace {
+
+TEST(Stats, MedianOfOddEvenAndNonFiniteValues) {
+  EXPECT_DOUBLE_EQ(median({3, 1, 2}), 2.0);
+  EXPECT_DOUBLE_EQ(median({4, 1, 3, 2}), 2.5);
+  EXPECT_DOUBLE_EQ(median({std::nan(""), 5, 1}), 3.0);  // NaN skipped
+  EXPECT_TRUE(std::isnan(median({})));
+}
+
+}  // namespace
+}  // namespace mcvo::runner

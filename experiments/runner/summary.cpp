@@ -83,13 +83,6 @@ std::optional<nlohmann::json> read_json(const fs::path& p) {
   }
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return kNaN;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 // "degenerate" (with where the harness took the free rotation from, "degenerate:<source>") when
 // the evaluation says its alignment was not determined by the positions alone (near-collinear
 // paths), else "". Reads "alignment": {"degenerate", "roll_source"} or the flat "align_degenerate".

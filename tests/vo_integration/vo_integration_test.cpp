@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ostream>
 
 #include "renderer/stream.hpp"
 #include "sim/scenario.hpp"
@@ -96,6 +97,8 @@ struct PoseBounds {
   std::string lighting;
   double median_m, median_deg, p95_m, p95_deg;
 };
+
+std::ostream& operator<<(std::ostream& os, const PoseBounds& b) { return os << b.lighting; }
 
 class RelativePoseWithGroundTruthDepth : public ::testing::TestWithParam<PoseBounds> {};
 
