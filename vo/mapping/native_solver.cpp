@@ -510,16 +510,7 @@ WindowSummary WindowOptimizer::optimize_native(std::vector<WindowKeyframe>& kfs,
   const auto t0 = Clock::now();
   WindowSummary sum;
   const int C = rig_.size();
-  if (kfs.empty()) {
-    sum.message = "no keyframes";
-    return sum;
-  }
   WindowState st(kfs, pts, C);
-  for (WindowPoint& p : pts) {
-    p.active = false;
-    p.num_residuals = 0;
-    p.rms = 0;
-  }
   const int K = st.num_keyframes();
   NativeWindow w(rig_, options_, lamps_, kfs, pts, st, select_points(options_, st, pts, C));
   NativeProblem prob(w, options_, prior_, st.index, K, C);

@@ -495,6 +495,17 @@ struct CeresWindow {
 }  // namespace
 
 WindowSummary WindowOptimizer::optimize(std::vector<WindowKeyframe>& kfs, std::vector<WindowPoint>& pts) {
+  // What both solvers start from: the points' outputs cleared, nothing to do without keyframes.
+  if (kfs.empty()) {
+    WindowSummary sum;
+    sum.message = "no keyframes";
+    return sum;
+  }
+  for (WindowPoint& p : pts) {
+    p.active = false;
+    p.num_residuals = 0;
+    p.rms = 0;
+  }
   return options_.solver == "ceres" ? optimize_ceres(kfs, pts) : optimize_native(kfs, pts);
 }
 
@@ -572,16 +583,7 @@ WindowSummary WindowOptimizer::optimize_ceres(std::vector<WindowKeyframe>& kfs, 
   const auto t0 = std::chrono::steady_clock::now();
   WindowSummary sum;
   const int C = rig_.size();
-  if (kfs.empty()) {
-    sum.message = "no keyframes";
-    return sum;
-  }
   WindowState st(kfs, pts, C);
-  for (WindowPoint& p : pts) {
-    p.active = false;
-    p.num_residuals = 0;
-    p.rms = 0;
-  }
   CeresWindow cw(options_);
   cw.build(rig_, options_, lamps_, kfs, pts, prior_, st, &sum);
   for (size_t p = 0; p < pts.size(); ++p) pts[p].active = cw.active[p] != 0;
