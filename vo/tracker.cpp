@@ -7,11 +7,23 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
 
 #include "vo/photometric.hpp"
 
 namespace mcvo::vo {
 namespace {
+
+// Points ahead of the one being evaluated whose image rows are fetched early: the reads of one
+// point's pattern miss the caches (a 640x480 level is 1.2 MB per camera and every evaluation
+// sweeps it), and a point's ~500 instructions leave the processor no room to overlap the misses
+// of the next; fetching ahead does.
+constexpr int kPrefetchAhead = 6;
+// Points per chunk: enough to keep a chunk's fixed cost (pose products, setup) small, few enough
+// that the 2-5 levels' chunks spread evenly over the threads.
+constexpr int kChunkPoints = 256;
 
 double huber_energy(double r, double k) {
   const double a = std::abs(r);
@@ -104,8 +116,17 @@ bool evaluate_point(const RefPoint& p, const SE3& T_cam_body_target, const SE3& 
   return true;
 }
 
-Tracker::Tracker(const Rig& rig, const PhotometricOptions& photometric, const TrackerOptions& options)
+struct Tracker::Threads {
+  explicit Threads(int n) : arena(n) {}
+  tbb::task_arena arena;
+};
+
+Tracker::~Tracker() = default;
+
+Tracker::Tracker(const Rig& rig, const PhotometricOptions& photometric, const TrackerOptions& options,
+                 int num_threads)
     : rig_(rig), photo_(photometric), opt_(options) {
+  if (num_threads > 1) threads_ = std::make_unique<Threads>(num_threads);
   for (const auto& c : rig_.cameras) {
     T_cam_body_.push_back(c.T_body_cam.inverse());
     lamps_.push_back(photo_.active_illumination ? lamps_in_camera(rig_.illuminators, T_cam_body_.back())
@@ -235,6 +256,13 @@ void Tracker::set_reference(const Keyframe& kf) {
         }
       }
     }
+  // Fixed chunks per level: cameras in order, each camera's points cut every kChunkPoints.
+  chunks_.assign(nlev, {});
+  for (int l = 0; l < nlev; ++l)
+    for (int c = 0; c < ncam; ++c) {
+      const int n = static_cast<int>(levels_[l][c].size());
+      for (int b = 0; b < n; b += kChunkPoints) chunks_[l].push_back({c, b, std::min(n, b + kChunkPoints)});
+    }
   if (static_cast<int>(evaluations_.size()) < nlev) evaluations_.resize(nlev, 0);
   // Scales of the convergence test: the largest focal length per level, the mean inverse distance.
   focal_.assign(nlev, 0.0);
@@ -253,6 +281,30 @@ void Tracker::set_reference(const Keyframe& kf) {
   rho_mean_ = rn > 0 ? rs / rn : 0.0;
 }
 
+void Tracker::ChunkSums::clear() {
+  H.setZero();
+  b.setZero();
+  energy = flow = flow_rf = 0;
+  points = inlier_points = 0;
+}
+
+namespace {
+
+void prefetch_pattern_rows(const float* image, size_t stride, int cols, int rows, const Vec2& uv) {
+  const int x0 = static_cast<int>(std::floor(uv.x())), y0 = static_cast<int>(std::floor(uv.y()));
+  if (!(x0 - kPatternRadius >= 0 && y0 - kPatternRadius >= 0 && x0 + kPatternRadius + 1 < cols &&
+        y0 + kPatternRadius + 1 < rows))
+    return;
+  // The pattern's bilinear supports cover rows y0-2..y0+3 and columns x0-2..x0+3.
+  for (int dy = -kPatternRadius; dy <= kPatternRadius + 1; ++dy) {
+    const float* row = image + static_cast<ptrdiff_t>(y0 + dy) * static_cast<ptrdiff_t>(stride);
+    __builtin_prefetch(row + x0 - kPatternRadius);
+    __builtin_prefetch(row + x0 + kPatternRadius + 1);
+  }
+}
+
+}  // namespace
+
 // The fast path. Per point, in double: the projection and its derivatives by the pose (2x6), and
 // the light factor s with its derivative (active illumination). Per pattern pixel, in float: one
 // set of bilinear weights (the pattern offsets are whole pixels, so every pattern pixel, and the
@@ -262,17 +314,21 @@ void Tracker::set_reference(const Keyframe& kf) {
 // with du, dv the rows of d uv / d pose and ds = d s / d pose (the same for all eight pixels).
 // The point's eight residuals then enter H as D^T M D with the 5x5 moment M = sum w z z^T,
 // z = (A, B, C, E, F): one 5x5 accumulation per pixel instead of an 8x8 one.
-void Tracker::evaluate_packed(int level, int c, const FramePyramids& target, const TrackState& s, double cutoff,
-                              bool build, Accum* acc, Eigen::Matrix<double, 8, 8>* Hc,
-                              Eigen::Matrix<double, 8, 1>* bc, std::vector<bool>* outlier,
+void Tracker::evaluate_packed(int level, int c, int begin, int end, const FramePyramids& target, const TrackState& s,
+                              double cutoff, bool build, ChunkSums* sums, std::vector<bool>* outlier,
                               std::vector<Vec2>* uv_out) const {
   const CameraPyramid& tp = target.cams[c];
+  if (level >= tp.levels()) return;
   const Camera& cam = tp.camera[level];
+  // The pinhole's projection inlined (the variant's dispatch costs more than the projection).
+  const Pinhole* pinhole = std::get_if<Pinhole>(&cam.model());
+  auto project = [&](const Vec3& X, Vec2* uv, Mat23* d_uv_d_X) {
+    return pinhole ? pinhole->project(X, uv, d_uv_d_X) : cam.project(X, uv, d_uv_d_X);
+  };
   const cv::Mat& im = tp.image[level];
   const TargetPhotometry ph = photometry(c, tp, level);
   const cv::Mat* vmap = ph.vignetting;
   const Packed& pk = packed_[level][c];
-  const int n = static_cast<int>(pk.geo.size() / 4);
   const float k_huber = static_cast<float>(photo_.huber);
   const float c2 = static_cast<float>(photo_.gradient_c * photo_.gradient_c);
   const double outlier_energy = kPatternSize * huber_energy(cutoff, photo_.huber);
@@ -297,14 +353,25 @@ void Tracker::evaluate_packed(int level, int c, const FramePyramids& target, con
   }
   const bool level0 = level == 0;
   const Vec3 t_rf = R_cb * t_th + t_cb;
-  for (int i = 0; i < n; ++i) {
+  const float* image0 = im.ptr<float>(0);
+  auto prefetch = [&](int j) {
+    const double* g = &pk.geo[4 * j];
+    Vec2 q;
+    if (project(R * Vec3(g[0], g[1], g[2]) + t * g[3], &q, nullptr))
+      prefetch_pattern_rows(image0, stride, im.cols, im.rows, q);
+  };
+  for (int j = begin; j < std::min(end, begin + kPrefetchAhead); ++j) prefetch(j);
+  Eigen::Matrix<double, 8, 8>* Hc = &sums->H;
+  Eigen::Matrix<double, 8, 1>* bc = &sums->b;
+  for (int i = begin; i < end; ++i) {
+    if (i + kPrefetchAhead < end) prefetch(i + kPrefetchAhead);
     const double* g = &pk.geo[4 * i];
     const Vec3 P(g[0], g[1], g[2]);
     const double rho = g[3];
     const Vec3 X = R * P + t * rho;
     Vec2 uv;
     Mat23 d_uv_d_X;
-    if (!cam.project(X, &uv, build ? &d_uv_d_X : nullptr)) continue;
+    if (!project(X, &uv, build ? &d_uv_d_X : nullptr)) continue;
     if (!std::isfinite(uv.x()) || !std::isfinite(uv.y())) continue;
     const double fu = std::floor(uv.x()), fv = std::floor(uv.y());
     // The pattern's 2x2 supports must lie inside the image (and the vignetting map).
@@ -379,16 +446,13 @@ void Tracker::evaluate_packed(int level, int c, const FramePyramids& target, con
         F[k] = -1.f;
       }
     }
-    ++acc->points;
-    acc->residuals += kPatternSize;
+    ++sums->points;
     if (ss > cut_ss) {
-      acc->energy += outlier_energy;
+      sums->energy += outlier_energy;
       continue;
     }
     if (outlier) (*outlier)[pk.index[i]] = false;
-    ++acc->inlier_points;
-    ++acc->inliers_per_camera[c];
-    acc->inlier_residuals += kPatternSize;
+    ++sums->inlier_points;
     float M[15] = {}, gvec[5] = {};
     float en = 0;
     for (int k = 0; k < kPatternSize; ++k) {
@@ -404,12 +468,12 @@ void Tracker::evaluate_packed(int level, int c, const FramePyramids& target, con
         for (int q = p; q < 5; ++q) M[m++] += wz * z[q];
       }
     }
-    acc->energy += en;
+    sums->energy += en;
     if (level0) {
-      acc->flow += std::hypot(uv.x() - pk.u[2 * i], uv.y() - pk.u[2 * i + 1]);
+      sums->flow += std::hypot(uv.x() - pk.u[2 * i], uv.y() - pk.u[2 * i + 1]);
       const Vec3 Xr = R_cb * P + t_rf * rho;
       Vec2 q;
-      if (cam.project(Xr, &q)) acc->flow_rf += std::hypot(q.x() - pk.u[2 * i], q.y() - pk.u[2 * i + 1]);
+      if (project(Xr, &q, nullptr)) sums->flow_rf += std::hypot(q.x() - pk.u[2 * i], q.y() - pk.u[2 * i + 1]);
     }
     if (!build) continue;
     // d X / d pose = [R_cb rho, -hat(R_cb Y)], R_cb Y = X - t_cb rho.
@@ -438,6 +502,81 @@ void Tracker::evaluate_packed(int level, int c, const FramePyramids& target, con
   }
 }
 
+void Tracker::evaluate_chunks(int level, const FramePyramids& target, const TrackState& s, double cutoff,
+                              bool build) const {
+  const std::vector<Chunk>& chunks = chunks_[level];
+  const int n = static_cast<int>(chunks.size());
+  if (static_cast<int>(chunk_sums_.size()) < n) chunk_sums_.resize(n);
+  auto run = [&](int i) {
+    const Chunk& ch = chunks[i];
+    chunk_sums_[i].clear();
+    evaluate_packed(level, ch.cam, ch.begin, ch.end, target, s, cutoff, build, &chunk_sums_[i]);
+  };
+  if (!threads_ || n < 2) {
+    for (int i = 0; i < n; ++i) run(i);
+    return;
+  }
+  // One chunk per task: each writes only its own sums, so the split cannot change the result.
+  threads_->arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, n, 1),
+        [&](const tbb::blocked_range<int>& r) {
+          for (int i = r.begin(); i < r.end(); ++i) run(i);
+        },
+        tbb::simple_partitioner());
+  });
+}
+
+// The per-point reference path (evaluate_point, double), one camera at a time.
+void Tracker::evaluate_reference(int level, int c, const FramePyramids& target, const TrackState& s, double cutoff,
+                                 bool build, ChunkSums* sums) const {
+  const CameraPyramid& tp = target.cams[c];
+  if (level >= tp.levels()) return;
+  const double k = photo_.huber;
+  const double c2 = photo_.gradient_c * photo_.gradient_c;
+  const double outlier_energy = kPatternSize * huber_energy(cutoff, k);
+  const SE3 T_rf(Quat::Identity(), s.T_target_host.translation());
+  const Camera& cam = tp.camera[level];
+  const cv::Mat& im = tp.image[level];
+  const SE3& T_bc = rig_.cameras[c].T_body_cam;
+  const TargetPhotometry ph = photometry(c, tp, level);
+  PointResidual pr;
+  for (const RefPoint& p : levels_[level][c]) {
+    if (!evaluate_point(p, T_cam_body_[c], s.T_target_host, T_bc, cam, im, ph, s.affine[c], &pr, build)) continue;
+    ++sums->points;
+    double ss = 0;
+    for (int i = 0; i < kPatternSize; ++i) ss += pr.r[i] * pr.r[i];
+    if (ss > kPatternSize * cutoff * cutoff) {
+      sums->energy += outlier_energy;
+      continue;
+    }
+    ++sums->inlier_points;
+    for (int i = 0; i < kPatternSize; ++i) {
+      const double r = pr.r[i];
+      const double wg = c2 / (c2 + pr.grad_sq[i]);
+      const double wh = std::abs(r) <= k ? 1.0 : k / std::abs(r);
+      sums->energy += wg * huber_energy(r, k);
+      if (build) {
+        Eigen::Matrix<double, 8, 1> J;
+        J.head<6>() = pr.d_r_d_pose.row(i).transpose();
+        J.tail<2>() = pr.d_r_d_affine.row(i).transpose();
+        const double w = wg * wh;
+        sums->H.selfadjointView<Eigen::Upper>().rankUpdate(J, w);
+        sums->b += (w * r) * J;
+      }
+    }
+    if (level == 0) {
+      const Vec2 u0 = p.u;
+      sums->flow += (pr.u_target - u0).norm();
+      const Vec3 Pb = T_bc.rotation() * p.bearing + T_bc.translation() * p.rho;
+      const Vec3 X = T_cam_body_[c].rotation() * (T_rf.rotation() * Pb + T_rf.translation() * p.rho) +
+                     T_cam_body_[c].translation() * p.rho;
+      Vec2 q;
+      if (cam.project(X, &q)) sums->flow_rf += (q - u0).norm();
+    }
+  }
+}
+
 void Tracker::evaluate(int level, const FramePyramids& target, const TrackState& s, const TrackState& prior,
                        double cutoff, bool build, Accum* acc, bool reference_path) const {
   if (level < static_cast<int>(evaluations_.size())) ++evaluations_[level];
@@ -451,76 +590,49 @@ void Tracker::evaluate(int level, const FramePyramids& target, const TrackState&
   acc->residuals = acc->inlier_residuals = acc->points = acc->inlier_points = 0;
   acc->inliers_per_camera.assign(ncam, 0);
   acc->flow = acc->flow_rf = 0;
-  const double k = photo_.huber;
-  const double c2 = photo_.gradient_c * photo_.gradient_c;
-  const double outlier_energy = kPatternSize * huber_energy(cutoff, k);
-  const SE3 T_rf(Quat::Identity(), s.T_target_host.translation());
-  PointResidual pr;
+  if (!reference_path) evaluate_chunks(level, target, s, cutoff, build);
+  size_t next_chunk = 0;
+  const std::vector<Chunk>& chunks = chunks_[level];
+  ChunkSums cs;
   for (int c = 0; c < ncam; ++c) {
-    const CameraPyramid& tp = target.cams[c];
-    if (level >= tp.levels()) continue;
-    const Camera& cam = tp.camera[level];
-    const cv::Mat& im = tp.image[level];
-    const SE3& T_bc = rig_.cameras[c].T_body_cam;
-    const TargetPhotometry ph = photometry(c, tp, level);
-    Eigen::Matrix<double, 8, 8> Hc = Eigen::Matrix<double, 8, 8>::Zero();
-    Eigen::Matrix<double, 8, 1> bc = Eigen::Matrix<double, 8, 1>::Zero();
-    if (!reference_path) evaluate_packed(level, c, target, s, cutoff, build, acc, &Hc, &bc);
-    static const std::vector<RefPoint> kNone;
-    for (const RefPoint& p : reference_path ? levels_[level][c] : kNone) {
-      if (!evaluate_point(p, T_cam_body_[c], s.T_target_host, T_bc, cam, im, ph, s.affine[c], &pr, build))
-        continue;
-      ++acc->points;
-      double ss = 0;
-      for (int i = 0; i < kPatternSize; ++i) ss += pr.r[i] * pr.r[i];
-      if (ss > kPatternSize * cutoff * cutoff) {
-        acc->energy += outlier_energy;
-        acc->residuals += kPatternSize;
-        continue;
+    // The camera's sums: its chunks added in order (the same order whatever ran them).
+    cs.clear();
+    if (reference_path) evaluate_reference(level, c, target, s, cutoff, build, &cs);
+    for (; next_chunk < chunks.size() && chunks[next_chunk].cam == c && !reference_path; ++next_chunk) {
+      const ChunkSums& part = chunk_sums_[next_chunk];
+      if (build) {
+        cs.H += part.H;
+        cs.b += part.b;
       }
-      ++acc->inlier_points;
-      ++acc->inliers_per_camera[c];
-      acc->residuals += kPatternSize;
-      acc->inlier_residuals += kPatternSize;
-      for (int i = 0; i < kPatternSize; ++i) {
-        const double r = pr.r[i];
-        const double wg = c2 / (c2 + pr.grad_sq[i]);
-        const double wh = std::abs(r) <= k ? 1.0 : k / std::abs(r);
-        acc->energy += wg * huber_energy(r, k);
-        if (build) {
-          Eigen::Matrix<double, 8, 1> J;
-          J.head<6>() = pr.d_r_d_pose.row(i).transpose();
-          J.tail<2>() = pr.d_r_d_affine.row(i).transpose();
-          const double w = wg * wh;
-          Hc.selfadjointView<Eigen::Upper>().rankUpdate(J, w);
-          bc += (w * r) * J;
-        }
-      }
-      if (level == 0) {
-        const Vec2 u0 = p.u;
-        acc->flow += (pr.u_target - u0).norm();
-        const Vec3 Pb = T_bc.rotation() * p.bearing + T_bc.translation() * p.rho;
-        const Vec3 X = T_cam_body_[c].rotation() * (T_rf.rotation() * Pb + T_rf.translation() * p.rho) +
-                       T_cam_body_[c].translation() * p.rho;
-        Vec2 q;
-        if (cam.project(X, &q)) acc->flow_rf += (q - u0).norm();
-      }
+      cs.energy += part.energy;
+      cs.flow += part.flow;
+      cs.flow_rf += part.flow_rf;
+      cs.points += part.points;
+      cs.inlier_points += part.inlier_points;
     }
+    acc->energy += cs.energy;
+    acc->flow += cs.flow;
+    acc->flow_rf += cs.flow_rf;
+    acc->points += cs.points;
+    acc->inlier_points += cs.inlier_points;
+    acc->inliers_per_camera[c] += cs.inlier_points;
+    acc->residuals += kPatternSize * cs.points;
+    acc->inlier_residuals += kPatternSize * cs.inlier_points;
+    const int ai = 6 + 2 * c;
     if (build) {
+      Eigen::Matrix<double, 8, 8>& Hc = cs.H;
       Hc.triangularView<Eigen::Lower>() = Hc.transpose();
-      const int ai = 6 + 2 * c;
       acc->H.topLeftCorner<6, 6>() += Hc.topLeftCorner<6, 6>();
       acc->H.block<6, 2>(0, ai) += Hc.topRightCorner<6, 2>();
       acc->H.block<2, 6>(ai, 0) += Hc.bottomLeftCorner<2, 6>();
       acc->H.block<2, 2>(ai, ai) += Hc.bottomRightCorner<2, 2>();
-      acc->b.head<6>() += bc.head<6>();
-      acc->b.segment<2>(ai) += bc.tail<2>();
+      acc->b.head<6>() += cs.b.head<6>();
+      acc->b.segment<2>(ai) += cs.b.tail<2>();
     }
     // Weak prior keeps the affine parameters of textureless or unseen cameras determined.
     const Vec2 d = s.affine[c] - prior.affine[c];
     acc->energy += opt_.affine_prior_a * d.x() * d.x() + opt_.affine_prior_b * d.y() * d.y();
     if (build) {
-      const int ai = 6 + 2 * c;
       acc->H(ai, ai) += opt_.affine_prior_a;
       acc->H(ai + 1, ai + 1) += opt_.affine_prior_b;
       acc->b(ai) += opt_.affine_prior_a * d.x();
@@ -683,17 +795,16 @@ std::vector<std::vector<bool>> Tracker::outliers(const FramePyramids& target, co
   if (levels_.empty()) return out;
   // The fast path at level 0 without Jacobians: a point is an outlier unless it projects with its
   // pattern inside the image and its pattern error stays under the cut.
-  Accum acc;
-  acc.inliers_per_camera.assign(rig_.size(), 0);
-  Eigen::Matrix<double, 8, 8> Hc;
-  Eigen::Matrix<double, 8, 1> bc;
+  ChunkSums sums;
   for (int c = 0; c < rig_.size(); ++c) {
     int size = 0;
     for (const RefPoint& p : levels_[0][c]) size = std::max(size, p.index + 1);
     out[c].assign(size, false);
     for (const RefPoint& p : levels_[0][c]) out[c][p.index] = true;  // until shown to be an inlier
     if (uv) (*uv)[c].assign(size, nan);
-    evaluate_packed(0, c, target, s, photo_.outlier_threshold, false, &acc, &Hc, &bc, &out[c], uv ? &(*uv)[c] : nullptr);
+    sums.clear();
+    evaluate_packed(0, c, 0, static_cast<int>(levels_[0][c].size()), target, s, photo_.outlier_threshold, false, &sums,
+                    &out[c], uv ? &(*uv)[c] : nullptr);
   }
   return out;
 }

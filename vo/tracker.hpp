@@ -14,6 +14,7 @@
 // target_lamps non-empty), active illumination uses s = E_t / E_h instead: lamp_irradiance at
 // the point with its normal where known, in the target frame and in the host keyframe.
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -76,9 +77,16 @@ struct TrackResult {
   double mean_flow = 0, mean_flow_rotation_free = 0;  // pixels at level 0, over inlier points
 };
 
+// Threads of the alignment when the caller does not say (tracker.num_threads once options.hpp has it).
+inline constexpr int kDefaultTrackerThreads = 2;
+
 class Tracker {
  public:
-  Tracker(const Rig& rig, const PhotometricOptions& photometric, const TrackerOptions& options);
+  // num_threads: threads of each energy evaluation (1: the calling thread only). The result does not
+  // depend on it: the points are cut into fixed chunks whose sums are added in a fixed order.
+  Tracker(const Rig& rig, const PhotometricOptions& photometric, const TrackerOptions& options,
+          int num_threads = kDefaultTrackerThreads);
+  ~Tracker();
 
   // Builds per-level point sets from a keyframe's active points.
   void set_reference(const Keyframe& keyframe);
@@ -123,12 +131,29 @@ class Tracker {
     double flow = 0, flow_rf = 0;
     double mean() const { return residuals > 0 ? energy / residuals : 1e30; }
   };
+  // What one chunk of one camera's packed points adds: its own sums, so that chunks can run on any
+  // thread and still be added in the same order.
+  struct ChunkSums {
+    Eigen::Matrix<double, 8, 8> H;  // upper triangle over [pose 6 | a, b of the camera]
+    Eigen::Matrix<double, 8, 1> b;
+    double energy = 0, flow = 0, flow_rf = 0;
+    int points = 0, inlier_points = 0;
+    void clear();
+  };
+  // A range of one camera's packed points at one level: the unit of parallel work.
+  struct Chunk {
+    int cam, begin, end;
+  };
   void evaluate(int level, const FramePyramids& target, const TrackState& s, const TrackState& prior,
                 double cutoff, bool build, Accum* acc, bool reference_path = false) const;
-  // The fast path's inner loop over one camera's packed points; adds to the camera's 8x8 block.
-  void evaluate_packed(int level, int cam, const FramePyramids& target, const TrackState& s, double cutoff,
-                       bool build, Accum* acc, Eigen::Matrix<double, 8, 8>* Hc, Eigen::Matrix<double, 8, 1>* bc,
-                       std::vector<bool>* outlier = nullptr, std::vector<Vec2>* uv = nullptr) const;
+  void evaluate_reference(int level, int cam, const FramePyramids& target, const TrackState& s, double cutoff,
+                          bool build, ChunkSums* sums) const;
+  // Every chunk of a level, each into its own sums (in parallel when threads are available).
+  void evaluate_chunks(int level, const FramePyramids& target, const TrackState& s, double cutoff, bool build) const;
+  // The fast path's inner loop over points [begin, end) of one camera.
+  void evaluate_packed(int level, int cam, int begin, int end, const FramePyramids& target, const TrackState& s,
+                       double cutoff, bool build, ChunkSums* sums, std::vector<bool>* outlier = nullptr,
+                       std::vector<Vec2>* uv = nullptr) const;
   // One level of LM. Returns the final accumulation at the accepted state.
   Accum optimize_level(int level, const FramePyramids& target, TrackState* s, const TrackState& prior,
                        int iterations, double* cutoff) const;
@@ -152,6 +177,10 @@ class Tracker {
     std::vector<int> index;     // the point's index in the keyframe camera's points
   };
   std::vector<std::vector<Packed>> packed_;
+  std::vector<std::vector<Chunk>> chunks_;    // per level, cameras in order, points in order
+  mutable std::vector<ChunkSums> chunk_sums_;  // scratch of evaluate_chunks (no allocation per call)
+  struct Threads;                              // the task arena (TBB stays out of this header)
+  std::unique_ptr<Threads> threads_;
   mutable std::vector<long> evaluations_;
   std::vector<double> focal_;  // per level: the largest fx, fy of the cameras
   double rho_mean_ = 0;        // mean inverse distance of the level-0 points

@@ -208,44 +208,85 @@ PoseError pose_error(const SE3& a, const SE3& b) {
   return {d.translation().norm(), d.rotation_angle() * 180.0 / M_PI};
 }
 
-// Known relative pose of a 4-camera rig recovered from ground-truth keyframe depths, with a
-// different gain and offset per camera, from a zero-motion start.
-TEST(Tracker, RecoversKnownRelativePoseFourCameras) {
-  const Rig rig = test_rig("surround-2x2", 320, 240);
+// A 4-camera rig 0.5 m forward (10 m/s at 20 Hz), a little sideways and a 1 degree yaw from a
+// keyframe with ground-truth depths, with a different gain and offset per camera.
+struct FourCameraStep {
+  Rig rig = test_rig("surround-2x2", 320, 240);
   VoOptions o;
-  const SyntheticScene scene = make_box_scene(11);
-  const SE3 T_w_h(Quat::Identity(), Vec3(-10, 0.5, 0));
-  // 0.5 m forward (10 m/s at 20 Hz), a little sideways and a 1 degree yaw.
-  const SE3 T_h_t(so3_exp(Vec3(0.002, -0.003, 1.0 * M_PI / 180)), Vec3(0.5, 0.03, 0.01));
-  const MultiFrame fh = render_synthetic_frame(scene, rig, T_w_h, 0);
-  SyntheticRenderOptions ro;
-  MultiFrame ft = render_synthetic_frame(scene, rig, T_w_h * T_h_t, 50'000'000, ro);
-  // Per-camera brightness change the affine model must absorb.
-  for (int c = 0; c < rig.size(); ++c) {
-    ro.gain = 1.0 + 0.05 * (c - 1.5);
-    ro.offset = 3.0 * c - 4;
-    ft.cameras[c] = render_synthetic(scene, rig.cameras[c].camera, T_w_h * T_h_t * rig.cameras[c].T_body_cam, ro);
-  }
-  const Keyframe kf = make_keyframe(rig, fh, o);
-  Tracker tracker(rig, o.photometric, o.tracker);
-  tracker.set_reference(kf);
-  EXPECT_GT(tracker.reference_points(), 4 * 300);
-  const FramePyramids pt = build_frame_pyramids(ft, rig, o.pyramid.levels);
+  SE3 T_h_t{so3_exp(Vec3(0.002, -0.003, 1.0 * M_PI / 180)), Vec3(0.5, 0.03, 0.01)};
+  Keyframe kf;
+  FramePyramids target;
   TrackState init;
-  init.T_target_host = SE3::identity();
-  init.affine.assign(rig.size(), Vec2::Zero());
-  const TrackResult res = tracker.track(pt, init);
+  FourCameraStep() {
+    const SyntheticScene scene = make_box_scene(11);
+    const SE3 T_w_h(Quat::Identity(), Vec3(-10, 0.5, 0));
+    const MultiFrame fh = render_synthetic_frame(scene, rig, T_w_h, 0);
+    SyntheticRenderOptions ro;
+    MultiFrame ft = render_synthetic_frame(scene, rig, T_w_h * T_h_t, 50'000'000, ro);
+    // Per-camera brightness change the affine model must absorb.
+    for (int c = 0; c < rig.size(); ++c) {
+      ro.gain = gain(c);
+      ro.offset = 3.0 * c - 4;
+      ft.cameras[c] = render_synthetic(scene, rig.cameras[c].camera, T_w_h * T_h_t * rig.cameras[c].T_body_cam, ro);
+    }
+    kf = make_keyframe(rig, fh, o);
+    target = build_frame_pyramids(ft, rig, o.pyramid.levels);
+    init.T_target_host = SE3::identity();
+    init.affine.assign(rig.size(), Vec2::Zero());
+  }
+  static double gain(int c) { return 1.0 + 0.05 * (c - 1.5); }
+};
+
+// Known relative pose recovered from a zero-motion start.
+TEST(Tracker, RecoversKnownRelativePoseFourCameras) {
+  const FourCameraStep step;
+  Tracker tracker(step.rig, step.o.photometric, step.o.tracker);
+  tracker.set_reference(step.kf);
+  EXPECT_GT(tracker.reference_points(), 4 * 300);
+  const TrackResult res = tracker.track(step.target, step.init);
   ASSERT_TRUE(res.ok) << res.failure;
-  const PoseError e = pose_error(res.state.T_target_host, T_h_t.inverse());
+  const PoseError e = pose_error(res.state.T_target_host, step.T_h_t.inverse());
   EXPECT_LT(e.t_m, 0.01);
   EXPECT_LT(e.r_deg, 0.05);
   EXPECT_GT(res.inlier_points, 0.9 * res.num_points);
   // Gains relative to camera 0: bilinear sampling of the target at sub-pixel positions attenuates
   // the texture's contrast by a few percent against the host's integer pixels, which biases every
   // camera's absolute gain alike; the ratios between cameras stay (within 2.5 %).
-  for (int c = 1; c < rig.size(); ++c) {
-    const double g = (1.0 + 0.05 * (c - 1.5)) / (1.0 + 0.05 * (0 - 1.5));
+  for (int c = 1; c < step.rig.size(); ++c) {
+    const double g = FourCameraStep::gain(c) / FourCameraStep::gain(0);
     EXPECT_NEAR(std::exp(res.state.affine[c].x() - res.state.affine[0].x()), g, 0.025) << "camera " << c;
+  }
+}
+
+// The chunks' sums are added in a fixed order: one thread, two or three give the same bits, in the
+// normal equations of every level and in the tracked state.
+TEST(Tracker, ThreadCountDoesNotChangeTheResult) {
+  const FourCameraStep step;
+  std::vector<TrackResult> results;
+  std::vector<std::vector<Tracker::Linearization>> lins;
+  for (int threads : {1, 2, 3}) {
+    Tracker tracker(step.rig, step.o.photometric, step.o.tracker, threads);
+    tracker.set_reference(step.kf);
+    results.push_back(tracker.track(step.target, step.init));
+    lins.emplace_back();
+    for (int l = 0; l < tracker.num_levels(); ++l) lins.back().push_back(tracker.linearize(l, step.target, step.init, false));
+  }
+  ASSERT_TRUE(results[0].ok) << results[0].failure;
+  for (size_t i = 1; i < results.size(); ++i) {
+    const TrackResult& a = results[0];
+    const TrackResult& b = results[i];
+    EXPECT_EQ(a.state.T_target_host.matrix(), b.state.T_target_host.matrix()) << "run " << i;
+    for (size_t c = 0; c < a.state.affine.size(); ++c) EXPECT_EQ(a.state.affine[c], b.state.affine[c]);
+    EXPECT_EQ(a.rmse, b.rmse);
+    EXPECT_EQ(a.mean_flow, b.mean_flow);
+    EXPECT_EQ(a.mean_flow_rotation_free, b.mean_flow_rotation_free);
+    EXPECT_EQ(a.inlier_points, b.inlier_points);
+    EXPECT_EQ(a.num_points, b.num_points);
+    for (size_t l = 0; l < lins[0].size(); ++l) {
+      EXPECT_EQ(lins[0][l].H, lins[i][l].H) << "level " << l;
+      EXPECT_EQ(lins[0][l].b, lins[i][l].b) << "level " << l;
+      EXPECT_EQ(lins[0][l].energy, lins[i][l].energy) << "level " << l;
+    }
   }
 }
 
