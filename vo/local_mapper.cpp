@@ -33,6 +33,9 @@ LocalMapper::LocalMapper(const Rig& rig, const VoOptions& options, StepHook befo
   wo.outlier_threshold = options.photometric.outlier_threshold;
   wo.max_points_per_camera = options.mapper.max_points_per_camera;
   wo.solver = options.mapper.solver;
+  // Ceres was measured slower with two threads (VO-NOTES); the native solver's result does not
+  // depend on the count.
+  wo.num_threads = options.mapper.solver == "native" ? options.mapper.num_threads : 1;
   wo.use_exposure = options.photometric.use_exposure;
   wo.active_illumination = options.photometric.active_illumination;
   wo.white_level = options.photometric.white_level;

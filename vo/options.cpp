@@ -159,6 +159,8 @@ void read_mapper(ConfigReader& c, MapperOptions& m) {
          10);
   c.read("solver", m.solver, "window solver: native (vo/mapping/native_solver.cpp) or ceres (the reference)",
          {"native", "ceres"});
+  c.read("num_threads", m.num_threads,
+         "threads of the native window solver (the result is the same for any count; ceres uses one)", 1, 64);
 }
 
 }  // namespace

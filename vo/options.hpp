@@ -104,6 +104,7 @@ struct MapperOptions {
   int iterations = 6;              // optimizer iterations per keyframe
   int max_points_per_camera = 800; // active-point budget per camera in the window optimizer
   std::string solver = "native";   // window solver: native | ceres (the reference)
+  int num_threads = 2;             // native solver threads (same result for any count); ceres uses one
   std::string check() const;
 };
 

@@ -37,6 +37,34 @@ inline bool sample_bilinear(const cv::Mat& image, double u, double v, float* val
   return true;
 }
 
+// The 8 pattern pixels around (u, v), each sampled as sample_bilinear does. The offsets are whole
+// pixels, so all eight share one pair of bilinear weights and one bounds check (the pattern's
+// support); gradients only if du is non-null. False if any support leaves the image.
+struct PatternSamples {
+  std::array<float, kPatternSize> v{}, du{}, dv{};
+};
+inline bool sample_pattern(const cv::Mat& image, double u, double v, PatternSamples* out, bool gradients) {
+  const int x0 = static_cast<int>(std::floor(u));
+  const int y0 = static_cast<int>(std::floor(v));
+  if (x0 - kPatternRadius < 0 || y0 - kPatternRadius < 0 || x0 + kPatternRadius + 1 >= image.cols ||
+      y0 + kPatternRadius + 1 >= image.rows)
+    return false;
+  const float fx = static_cast<float>(u - x0), fy = static_cast<float>(v - y0);
+  for (int k = 0; k < kPatternSize; ++k) {
+    const float* r0 = image.ptr<float>(y0 + kPattern[k][1]) + x0 + kPattern[k][0];
+    const float* r1 = r0 + image.step1();
+    const float dx0 = r0[1] - r0[0], dx1 = r1[1] - r1[0];
+    const float top = r0[0] + fx * dx0;
+    const float bottom = r1[0] + fx * dx1;
+    out->v[k] = top + fy * (bottom - top);
+    if (gradients) {
+      out->du[k] = (1.f - fy) * dx0 + fy * dx1;
+      out->dv[k] = bottom - top;
+    }
+  }
+  return true;
+}
+
 // Vignetting V at the pattern pixels around (u, v), from a per-level map (CV_32F; null: V = 1),
 // with the gradient of the bilinear interpolant at each. False if the map cannot be sampled.
 struct PatternVignetting {
@@ -49,10 +77,31 @@ inline bool sample_vignetting(const cv::Mat* map, double u, double v, PatternVig
     out->d_v_dv.fill(0.0);
     return true;
   }
+  PatternSamples s;
+  if (!sample_pattern(*map, u, v, &s, true)) return false;
   for (int k = 0; k < kPatternSize; ++k) {
-    float c, du, dv;
-    if (!sample_bilinear(*map, u + kPattern[k][0], v + kPattern[k][1], &c, &du, &dv)) return false;
-    out->v[k] = c;
+    out->v[k] = s.v[k];
+    out->d_v_du[k] = s.du[k];
+    out->d_v_dv[k] = s.dv[k];
+  }
+  return true;
+}
+
+// As sample_vignetting, from one bilinear sample at (u, v) extended to the pattern to first order:
+// V(u + o) = V(u) + grad V(u) . o. Vignetting is smooth (a cos^4-like fall-off has |V''| ~ 4 / f^2
+// per px^2, f the focal length in pixels), so over the pattern's 2 px the error stays below
+// 12 / f^2 of V (1.2e-4 at f = 320 px: 0.03 grey levels), far under the image noise, at an
+// eighth of the sampling cost.
+inline bool sample_vignetting_linear(const cv::Mat* map, double u, double v, PatternVignetting* out) {
+  if (!map) return sample_vignetting(nullptr, u, v, out);
+  const int x0 = static_cast<int>(std::floor(u)), y0 = static_cast<int>(std::floor(v));
+  if (x0 - kPatternRadius < 0 || y0 - kPatternRadius < 0 || x0 + kPatternRadius + 1 >= map->cols ||
+      y0 + kPatternRadius + 1 >= map->rows)
+    return false;  // where sample_vignetting fails too
+  float c = 1.f, du = 0.f, dv = 0.f;
+  if (!sample_bilinear(*map, u, v, &c, &du, &dv)) return false;  // cannot fail inside the check above
+  for (int k = 0; k < kPatternSize; ++k) {
+    out->v[k] = c + double(du) * kPattern[k][0] + double(dv) * kPattern[k][1];
     out->d_v_du[k] = du;
     out->d_v_dv[k] = dv;
   }

@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/frame_prefetch.hpp"
 #include "core/build_info_json.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
@@ -171,7 +172,8 @@ void run_vo(const RunArgs& a) {
   MultiFrame frame;
   int n = 0;
   int64_t t_first = 0, t_last = 0;
-  while ((a.max_frames < 0 || n < a.max_frames) && reader->next(&frame)) {
+  PrefetchingSource frames(*reader);  // decodes frame n + 1 while the VO works on frame n
+  while ((a.max_frames < 0 || n < a.max_frames) && frames.next(&frame)) {
     if (!a.cameras.empty()) frame = select_cameras(frame, cams);
     const vo::FrameStatus st = system.process(frame);
     if (n == 0) t_first = frame.t_ns;

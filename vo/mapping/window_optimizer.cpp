@@ -87,11 +87,11 @@ bool PhotometricTerm::evaluate(const Vec3& X, double rho, const double* ab_h, co
   }
   // Vignetting: (I_t - b_t) / V_t = s g (I_h - b_h) / V_h.
   PatternVignetting vt;
-  if (!sample_vignetting(target_vignetting, uv.x(), uv.y(), &vt)) return false;
+  if (!sample_vignetting_linear(target_vignetting, uv.x(), uv.y(), &vt)) return false;
+  PatternSamples target;
+  if (!sample_pattern(*target_image, uv.x(), uv.y(), &target, d_r_d_X != nullptr)) return false;
   for (int k = 0; k < kPatternSize; ++k) {
-    float v, du, dv;
-    if (!sample_bilinear(*target_image, uv.x() + kPattern[k][0], uv.y() + kPattern[k][1], &v, &du, &dv))
-      return false;
+    const float v = target.v[k], du = target.du[k], dv = target.dv[k];
     const double w = sqrt_weight[k];
     const double radiance = (host_intensity[k] - ab_h[1]) * host_inverse_vignetting[k];
     const double h = radiance * vt.v[k];
