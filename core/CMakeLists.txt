@@ -1,7 +1,7 @@
 # Every source is listed: a missing file is a configure error, never a silently smaller build.
 set(MCVO_CORE_SOURCES se3.cpp camera.cpp rig.cpp error.cpp config.cpp fs.cpp cpu.cpp trajectory_io.cpp
-  build_info.cpp frame_prefetch.cpp ${MCVO_BUILD_IDENTITY_SOURCE})
-set(MCVO_CORE_TESTS se3_test.cpp frame_prefetch_test.cpp camera_test.cpp rig_test.cpp config_test.cpp fs_test.cpp trajectory_io_test.cpp)
+  build_info.cpp frame_prefetch.cpp rig_overlap.cpp ${MCVO_BUILD_IDENTITY_SOURCE})
+set(MCVO_CORE_TESTS se3_test.cpp frame_prefetch_test.cpp rig_overlap_test.cpp camera_test.cpp rig_test.cpp config_test.cpp fs_test.cpp trajectory_io_test.cpp)
 
 add_library(mcvo_core ${MCVO_CORE_SOURCES})
 add_library(mcvo::core ALIAS mcvo_core)
