@@ -315,7 +315,7 @@ void prefetch_pattern_rows(const float* image, size_t stride, int cols, int rows
 // The point's eight residuals then enter H as D^T M D with the 5x5 moment M = sum w z z^T,
 // z = (A, B, C, E, F): one 5x5 accumulation per pixel instead of an 8x8 one.
 void Tracker::evaluate_packed(int level, int c, int begin, int end, const FramePyramids& target, const TrackState& s,
-                              double cutoff, bool build, ChunkSums* sums, std::vector<bool>* outlier,
+                              double cutoff, bool build, bool flow, ChunkSums* sums, std::vector<bool>* outlier,
                               std::vector<Vec2>* uv_out) const {
   const CameraPyramid& tp = target.cams[c];
   if (level >= tp.levels()) return;
@@ -351,7 +351,7 @@ void Tracker::evaluate_packed(int level, int c, int begin, int end, const FrameP
     off[k] = kPattern[k][1] * static_cast<int>(stride) + kPattern[k][0];
     voff[k] = kPattern[k][1] * static_cast<int>(vstride) + kPattern[k][0];
   }
-  const bool level0 = level == 0;
+  const bool level0_flow = level == 0 && flow;
   const Vec3 t_rf = R_cb * t_th + t_cb;
   const float* image0 = im.ptr<float>(0);
   auto prefetch = [&](int j) {
@@ -469,7 +469,7 @@ void Tracker::evaluate_packed(int level, int c, int begin, int end, const FrameP
       }
     }
     sums->energy += en;
-    if (level0) {
+    if (level0_flow) {
       sums->flow += std::hypot(uv.x() - pk.u[2 * i], uv.y() - pk.u[2 * i + 1]);
       const Vec3 Xr = R_cb * P + t_rf * rho;
       Vec2 q;
@@ -503,14 +503,14 @@ void Tracker::evaluate_packed(int level, int c, int begin, int end, const FrameP
 }
 
 void Tracker::evaluate_chunks(int level, const FramePyramids& target, const TrackState& s, double cutoff,
-                              bool build) const {
+                              bool build, bool flow) const {
   const std::vector<Chunk>& chunks = chunks_[level];
   const int n = static_cast<int>(chunks.size());
   if (static_cast<int>(chunk_sums_.size()) < n) chunk_sums_.resize(n);
   auto run = [&](int i) {
     const Chunk& ch = chunks[i];
     chunk_sums_[i].clear();
-    evaluate_packed(level, ch.cam, ch.begin, ch.end, target, s, cutoff, build, &chunk_sums_[i]);
+    evaluate_packed(level, ch.cam, ch.begin, ch.end, target, s, cutoff, build, flow, &chunk_sums_[i]);
   };
   if (!threads_ || n < 2) {
     for (int i = 0; i < n; ++i) run(i);
@@ -578,8 +578,8 @@ void Tracker::evaluate_reference(int level, int c, const FramePyramids& target, 
 }
 
 void Tracker::evaluate(int level, const FramePyramids& target, const TrackState& s, const TrackState& prior,
-                       double cutoff, bool build, Accum* acc, bool reference_path) const {
-  if (level < static_cast<int>(evaluations_.size())) ++evaluations_[level];
+                       double cutoff, bool build, Accum* acc, bool reference_path, bool flow) const {
+  if (build && level < static_cast<int>(evaluations_.size())) ++evaluations_[level];
   const int ncam = rig_.size();
   const int dim = 6 + 2 * ncam;
   if (build) {
@@ -590,7 +590,7 @@ void Tracker::evaluate(int level, const FramePyramids& target, const TrackState&
   acc->residuals = acc->inlier_residuals = acc->points = acc->inlier_points = 0;
   acc->inliers_per_camera.assign(ncam, 0);
   acc->flow = acc->flow_rf = 0;
-  if (!reference_path) evaluate_chunks(level, target, s, cutoff, build);
+  if (!reference_path) evaluate_chunks(level, target, s, cutoff, build, flow);
   size_t next_chunk = 0;
   const std::vector<Chunk>& chunks = chunks_[level];
   ChunkSums cs;
@@ -724,11 +724,22 @@ TrackResult Tracker::track(const FramePyramids& target, const TrackState& init, 
   if (coarsest >= 0) top = std::min(top, coarsest);
   TrackState s = init;
   Accum acc;
+  int last_level = -1;
+  double cutoff = photo_.outlier_threshold;
   for (int l = top; l >= 0; --l) {
-    double cutoff = photo_.outlier_threshold;
+    cutoff = photo_.outlier_threshold;
     const int iters = l < static_cast<int>(opt_.iterations.size()) ? static_cast<int>(opt_.iterations[l]) : 10;
     acc = optimize_level(l, target, &s, init, iters, &cutoff);
+    last_level = l;
     if (!s.T_target_host.is_finite()) break;
+  }
+  if (last_level == 0) {
+    // The mean flows of the accepted state: the same points and cut as its accumulation, evaluated
+    // once here instead of in every LM step.
+    Accum flows;
+    evaluate(0, target, s, init, cutoff, false, &flows, false, true);
+    acc.flow = flows.flow;
+    acc.flow_rf = flows.flow_rf;
   }
   res.state = s;
   res.num_points = acc.points;
@@ -803,7 +814,8 @@ std::vector<std::vector<bool>> Tracker::outliers(const FramePyramids& target, co
     for (const RefPoint& p : levels_[0][c]) out[c][p.index] = true;  // until shown to be an inlier
     if (uv) (*uv)[c].assign(size, nan);
     sums.clear();
-    evaluate_packed(0, c, 0, static_cast<int>(levels_[0][c].size()), target, s, photo_.outlier_threshold, false, &sums,
+    evaluate_packed(0, c, 0, static_cast<int>(levels_[0][c].size()), target, s, photo_.outlier_threshold, false, false,
+                    &sums,
                     &out[c], uv ? &(*uv)[c] : nullptr);
   }
   return out;

@@ -144,15 +144,17 @@ class Tracker {
   struct Chunk {
     int cam, begin, end;
   };
+  // flow: also the mean flows (level 0 only; track() asks once, at the final state).
   void evaluate(int level, const FramePyramids& target, const TrackState& s, const TrackState& prior,
-                double cutoff, bool build, Accum* acc, bool reference_path = false) const;
+                double cutoff, bool build, Accum* acc, bool reference_path = false, bool flow = false) const;
   void evaluate_reference(int level, int cam, const FramePyramids& target, const TrackState& s, double cutoff,
                           bool build, ChunkSums* sums) const;
   // Every chunk of a level, each into its own sums (in parallel when threads are available).
-  void evaluate_chunks(int level, const FramePyramids& target, const TrackState& s, double cutoff, bool build) const;
+  void evaluate_chunks(int level, const FramePyramids& target, const TrackState& s, double cutoff, bool build,
+                       bool flow) const;
   // The fast path's inner loop over points [begin, end) of one camera.
   void evaluate_packed(int level, int cam, int begin, int end, const FramePyramids& target, const TrackState& s,
-                       double cutoff, bool build, ChunkSums* sums, std::vector<bool>* outlier = nullptr,
+                       double cutoff, bool build, bool flow, ChunkSums* sums, std::vector<bool>* outlier = nullptr,
                        std::vector<Vec2>* uv = nullptr) const;
   // One level of LM. Returns the final accumulation at the accepted state.
   Accum optimize_level(int level, const FramePyramids& target, TrackState* s, const TrackState& prior,
