@@ -3,8 +3,8 @@
 add_subdirectory(mapping)
 
 add_library(mcvo_vo STATIC
-  options.cpp pyramid.cpp selection.cpp tracker.cpp depth_init.cpp synthetic.cpp local_mapper.cpp
-  system.cpp run_output.cpp)
+  options.cpp pyramid.cpp selection.cpp tracker.cpp depth_init.cpp rig_stereo.cpp synthetic.cpp
+  local_mapper.cpp system.cpp run_output.cpp)
 add_library(mcvo::vo ALIAS mcvo_vo)
 target_include_directories(mcvo_vo PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mcvo_vo

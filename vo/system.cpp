@@ -9,6 +9,7 @@
 
 #include "core/tracking_contract.hpp"
 #include "vo/depth_init.hpp"
+#include "vo/rig_stereo.hpp"
 #include "vo/local_mapper.hpp"
 #include "vo/selection.hpp"
 #include "vo/tracker.hpp"
@@ -61,6 +62,8 @@ VoSystem::VoSystem(const Rig& rig, const VoOptions& options) : rig_(rig), option
     pyramid_levels_ = std::min(pyramid_levels_, options_.pyramid.levels_for(c.camera.width(), c.camera.height(),
                                                                            options_.photometric.active_illumination));
   if (options_.photometric.calibration) photometric_ = PhotometricModel(rig_, pyramid_levels_);
+  // Fixed by the rig's geometry: declared pairs, else the cameras whose views overlap.
+  stereo_partners_ = stereo_partners(rig_, options_.depth.pair_min_overlap);
   tracker_ = std::make_unique<Tracker>(rig_, options_.photometric, options_.tracker);
   mapper_ = std::make_unique<LocalMapper>(rig_, options_);
 }
@@ -147,7 +150,7 @@ bool VoSystem::make_keyframe(const MultiFrame& frame, FramePyramids pyr, const S
         normals = groundtruth_normals(*frame.cameras[c].depth_m, cam, px);
       }
     } else {
-      rho = partner_stereo_depths(kf->pyramids, rig_, c, px, options_.depth);
+      rho = rig_stereo_depths(kf->pyramids, rig_, c, stereo_partners_[c], px, options_.depth);
     }
     for (size_t i = 0; i < px.size(); ++i) {
       MapPoint p;

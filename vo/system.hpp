@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/image.hpp"
+#include "core/rig_overlap.hpp"
 #include "core/trajectory_io.hpp"
 #include "vo/keyframe.hpp"
 #include "vo/options.hpp"
@@ -87,6 +88,7 @@ class VoSystem {
 
   Rig rig_;
   VoOptions options_;
+  std::vector<std::vector<StereoPartner>> stereo_partners_;  // per camera, best first
   std::unique_ptr<Tracker> tracker_;
   std::unique_ptr<LocalMapper> mapper_;
   std::unique_ptr<Keyframe> reference_;
