@@ -396,10 +396,15 @@ void bench_track(const BenchArgs& a) {
       run_cpu.push_back(stats_of(cpu).mean);
       all_ms.insert(all_ms.end(), ms.begin(), ms.end());
     }
-    const double wall = runner::median(run_wall), cpu = runner::median(run_cpu);
     char line[240];
-    std::snprintf(line, sizeof line, "| %d | %.2f | %.2f | %.2f | %.2f | %.2f | %d |", n, wall, stats_of(all_ms).p95,
-                  wall / n, cpu / n, tracked > 0 ? static_cast<double>(hyps) / tracked : 0.0, lost);
+    if (tracked == 0) {
+      // No tracked frame: there is no tracking time to report (a mean over nothing would read 0).
+      std::snprintf(line, sizeof line, "| %d | lost | lost | lost | lost | | %d |", n, lost);
+    } else {
+      const double wall = runner::median(run_wall), cpu = runner::median(run_cpu);
+      std::snprintf(line, sizeof line, "| %d | %.2f | %.2f | %.2f | %.2f | %.2f | %d |", n, wall,
+                    stats_of(all_ms).p95, wall / n, cpu / n, static_cast<double>(hyps) / tracked, lost);
+    }
     os << line << "\n";
     std::string per_level;
     for (size_t l = 0; l < evals.size(); ++l) {
@@ -413,7 +418,7 @@ void bench_track(const BenchArgs& a) {
     os << "energy evaluations per tracked frame by pyramid level (first run):\n";
     for (const auto& l : evaluation_lines) os << l << "\n";
   }
-  os << "(one thread; track time = pyramids + alignment incl. hypotheses, without keyframe creation; "
+  os << "(track time = pyramids + alignment incl. hypotheses, without keyframe creation; "
                "CPU = the thread's CPU clock; lost = frames lost in the last run. Target <= 3 ms per camera.)\n"
             << "load average " << load_average() << " after\n";
   std::cout << os.str();
