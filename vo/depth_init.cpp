@@ -10,13 +10,16 @@ namespace mcvo::vo {
 
 std::vector<double> stereo_depths(const CameraPyramid& host, const Camera& hc, const CameraPyramid& partner,
                                   const Camera& pc, const SE3& T_ph, const std::vector<Vec2>& pixels,
-                                  const DepthOptions& o) {
+                                  const DepthOptions& o, int num_threads) {
   PlaneSweepOptions po;
   po.rho_min = o.rho_min;
   po.rho_max = o.rho_max;
   po.min_zncc = o.min_zncc;
   po.uniqueness_ratio = o.uniqueness_ratio;
-  const auto res = plane_sweep(host.image[0], hc, partner.image[0], pc, T_ph, pixels, po);
+  po.num_threads = num_threads;
+  // The pyramids' own levels feed the coarse sweep.
+  const auto res =
+      plane_sweep(host.image[0], hc, partner.image[0], pc, T_ph, pixels, po, &host.image, &partner.image);
   std::vector<double> out(pixels.size(), 0.0);
   for (size_t i = 0; i < res.size() && i < out.size(); ++i)
     if (res[i].accepted()) out[i] = res[i].rho;
@@ -24,12 +27,13 @@ std::vector<double> stereo_depths(const CameraPyramid& host, const Camera& hc, c
 }
 
 std::vector<double> partner_stereo_depths(const FramePyramids& frame, const Rig& rig, int cam,
-                                          const std::vector<Vec2>& pixels, const DepthOptions& options) {
+                                          const std::vector<Vec2>& pixels, const DepthOptions& options,
+                                          int num_threads) {
   const int j = rig.cameras[cam].stereo_partner;
   if (j < 0) return std::vector<double>(pixels.size(), 0.0);
   const SE3 T_partner_host = rig.cameras[j].T_body_cam.inverse() * rig.cameras[cam].T_body_cam;
   return stereo_depths(frame.cams[cam], rig.cameras[cam].camera, frame.cams[j], rig.cameras[j].camera, T_partner_host,
-                       pixels, options);
+                       pixels, options, num_threads);
 }
 
 std::vector<double> groundtruth_depths(const ImageF& depth, const Camera& cam, const std::vector<Vec2>& pixels) {

@@ -22,6 +22,8 @@ void register_render_commands(CLI::App& app, CLI::App& bench);
 void register_run_commands(CLI::App& app, CLI::App& bench);
 // `mcvo bench window` (vo/mapping: native vs Ceres window solver; window_bench_cmd.cpp)
 void register_window_bench(CLI::App& bench);
+// `mcvo bench stereo` (vo/mapping: plane-sweep depth initialisation on real frames; stereo_bench_cmd.cpp)
+void register_stereo_bench(CLI::App& bench);
 // `mcvo eval`, `mcvo gmm` (harness)
 void register_eval_commands(CLI::App& app);
 // `mcvo demo`, `mcvo sweep`, `mcvo bench e2e` (experiments)

@@ -66,6 +66,7 @@ int main(int argc, char** argv) {
   mcvo::cli::register_run_commands(app, *bench);
   mcvo::cli::register_eval_commands(app);
   mcvo::cli::register_experiment_commands(app, *bench);
+  mcvo::cli::register_stereo_bench(*bench);
   // A bench group with nothing registered in it would only confuse --help.
   if (bench->get_subcommands([](CLI::App*) { return true; }).empty()) app.remove_subcommand(bench);
 

@@ -3,7 +3,15 @@
 // points. Planes are spheres of constant inverse distance rho along the host pixel's unit bearing
 // (fronto-parallel in the bearing sense, valid for fisheye beyond 90 degrees). Each hypothesis is
 // scored by ZNCC (gain and offset invariant) of a square host patch against the partner image,
-// warped by the local affine map of the plane induced homography (three projections per plane).
+// warped by the local affine map of the plane induced homography (one projection per plane: its
+// Jacobian times the rotated bearing derivatives gives the warp's axes).
+//
+// Coarse to fine: every plane is scored on pyramid level `coarse_level` (2x2 means, every
+// 2^level-th plane of the full-resolution set, so the step along the epipolar curve stays
+// max_step_px in that level's pixels); the best `coarse_peaks` peaks (distinct basins) are then
+// re-scored at full resolution on every plane around them, and the winner is refined between its
+// neighbours. Uniqueness compares the winner with the best other re-scored peak, as the
+// single-level sweep compared it with the best score outside the winner's basin.
 #include <string>
 #include <vector>
 
@@ -30,6 +38,9 @@ struct PlaneSweepOptions {
   double min_patch_std = 2.0;   // host patch standard deviation below this: textureless
   bool left_right_check = true; // reverse sweep from the partner must land back
   double left_right_px = 1.0;   // within this distance (pixels)
+  int coarse_level = 1;         // pyramid level of the coarse sweep (0: all planes at full size)
+  int coarse_peaks = 3;         // coarse peaks re-scored at full resolution
+  int num_threads = 2;          // candidates in parallel (1: serial); the output does not change
   std::string check() const;    // empty if usable, else the field and bound
 };
 
@@ -55,12 +66,17 @@ struct PlaneSweepResult {
 };
 
 // host_image and partner_image are single-channel CV_32F. T_partner_host maps host camera
-// coordinates into partner camera coordinates. One result per host pixel, in order.
+// coordinates into partner camera coordinates. One result per host pixel, in order, the same for
+// any num_threads. host_levels / partner_levels: the images' pyramids (level l = level l-1 halved
+// by 2x2 means, as vo/pyramid builds them) when the caller has them; the levels missing there are
+// made here.
 std::vector<PlaneSweepResult> plane_sweep(const cv::Mat& host_image, const Camera& host_camera,
                                           const cv::Mat& partner_image,
                                           const Camera& partner_camera,
                                           const SE3& T_partner_host,
                                           const std::vector<Vec2>& host_pixels,
-                                          const PlaneSweepOptions& options);
+                                          const PlaneSweepOptions& options,
+                                          const std::vector<cv::Mat>* host_levels = nullptr,
+                                          const std::vector<cv::Mat>* partner_levels = nullptr);
 
 }  // namespace mcvo::vo

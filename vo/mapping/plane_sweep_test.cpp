@@ -222,6 +222,62 @@ TEST(PlaneSweep, AdaptivePlaneCountAtRigResolution) {
   EXPECT_LT(sa.outlier_rate(), 0.01);
 }
 
+// Candidates run in parallel tasks that each write only their own result: the output must be
+// bit-identical for any thread count.
+TEST(PlaneSweep, SameResultForAnyThreadCount) {
+  const StereoSetup s;
+  const Scene scene = slanted_scene();
+  const cv::Mat host = scene.render(s.camera, s.T_world_host, 1, 0, 1.0, 81);
+  const cv::Mat partner = scene.render(s.camera, s.T_world_partner, 1.2, 3, 1.0, 82);
+  const std::vector<Vec2> px = grid_pixels(s.camera, 4, 8);
+  PlaneSweepOptions serial;
+  serial.num_threads = 1;
+  const auto one = plane_sweep(host, s.camera, partner, s.camera, s.T_partner_host(), px, serial);
+  int accepted = 0;
+  for (const auto& r : one) accepted += r.accepted();
+  ASSERT_GT(accepted, 100);
+  for (int threads : {2, 3}) {
+    PlaneSweepOptions o;
+    o.num_threads = threads;
+    const auto many = plane_sweep(host, s.camera, partner, s.camera, s.T_partner_host(), px, o);
+    ASSERT_EQ(many.size(), one.size());
+    for (size_t i = 0; i < one.size(); ++i) {
+      EXPECT_EQ(many[i].status, one[i].status) << i;
+      // Bitwise: == on doubles is exact.
+      EXPECT_EQ(many[i].rho, one[i].rho) << i;
+      EXPECT_EQ(many[i].score, one[i].score) << i;
+      EXPECT_EQ(many[i].second_score, one[i].second_score) << i;
+      EXPECT_EQ(many[i].partner_uv, one[i].partner_uv) << i;
+    }
+  }
+}
+
+// The caller's pyramid (vo/pyramid's 2x2 means) and the levels plane_sweep makes itself give the
+// same result.
+TEST(PlaneSweep, GivenPyramidLevelsEqualOwnLevels) {
+  const StereoSetup s;
+  const Scene scene = fronto_scene(5.0);
+  const cv::Mat host = scene.render(s.camera, s.T_world_host, 1, 0, 1.0, 91);
+  const cv::Mat partner = scene.render(s.camera, s.T_world_partner, 1, 0, 1.0, 92);
+  const std::vector<Vec2> px = grid_pixels(s.camera, 7, 8);
+  auto halve = [](const cv::Mat& im) {
+    cv::Mat out(im.rows / 2, im.cols / 2, CV_32F);
+    for (int y = 0; y < out.rows; ++y)
+      for (int x = 0; x < out.cols; ++x)
+        out.at<float>(y, x) = 0.25f * (im.at<float>(2 * y, 2 * x) + im.at<float>(2 * y, 2 * x + 1) +
+                                       im.at<float>(2 * y + 1, 2 * x) + im.at<float>(2 * y + 1, 2 * x + 1));
+    return out;
+  };
+  const std::vector<cv::Mat> hl{host, halve(host)}, pl{partner, halve(partner)};
+  const auto own = plane_sweep(host, s.camera, partner, s.camera, s.T_partner_host(), px, {});
+  const auto given = plane_sweep(host, s.camera, partner, s.camera, s.T_partner_host(), px, {}, &hl, &pl);
+  ASSERT_EQ(own.size(), given.size());
+  for (size_t i = 0; i < own.size(); ++i) {
+    EXPECT_EQ(own[i].status, given[i].status) << i;
+    EXPECT_EQ(own[i].rho, given[i].rho) << i;
+  }
+}
+
 TEST(PlaneSweep, FisheyeRoomBeyondSixtyDegrees) {
   // Equidistant fisheye, 180 degree field of view, in a textured room: bearings far off-axis.
   KannalaBrandt kb;
