@@ -186,7 +186,13 @@ float zncc(const Level& level, Vec2f c, Vec2f ax, Vec2f ay, const Patch& p) {
                ayx = _mm_set1_ps(ay.x), ayy = _mm_set1_ps(ay.y), vref = _mm_set1_ps(ref);
   __m128 vdot = _mm_setzero_ps(), vsum = _mm_setzero_ps(), vsum2 = _mm_setzero_ps();
   alignas(16) int xs[kLanes], ys[kLanes];
-  alignas(16) float c00[kLanes], c01[kLanes], c10[kLanes], c11[kLanes];
+  const __m128 zero = _mm_setzero_ps();
+  // The pixel pair (I(x), I(x + 1)) at row offset `row` of lanes k and k + 1, in one register.
+  auto pairs = [&](int k, size_t row) {
+    const float* p = level.data + ys[k] * level.stride + xs[k] + row;
+    const float* q = level.data + ys[k + 1] * level.stride + xs[k + 1] + row;
+    return _mm_loadh_pi(_mm_loadl_pi(zero, reinterpret_cast<const __m64*>(p)), reinterpret_cast<const __m64*>(q));
+  };
   for (int i = 0; i < p.padded; i += kLanes) {
     const __m128 ox = _mm_load_ps(&p.ox[i]), oy = _mm_load_ps(&p.oy[i]);
     const __m128 u = _mm_add_ps(_mm_add_ps(cx, _mm_mul_ps(axx, ox)), _mm_mul_ps(ayx, oy));
@@ -195,14 +201,12 @@ float zncc(const Level& level, Vec2f c, Vec2f ax, Vec2f ay, const Patch& p) {
     const __m128 fx = _mm_sub_ps(u, _mm_cvtepi32_ps(xi)), fy = _mm_sub_ps(v, _mm_cvtepi32_ps(yi));
     _mm_store_si128(reinterpret_cast<__m128i*>(xs), xi);
     _mm_store_si128(reinterpret_cast<__m128i*>(ys), yi);
-    for (int k = 0; k < kLanes; ++k) {
-      const float* r0 = level.data + ys[k] * level.stride + xs[k];
-      c00[k] = r0[0];
-      c01[k] = r0[1];
-      c10[k] = r0[level.stride];
-      c11[k] = r0[level.stride + 1];
-    }
-    const __m128 a = _mm_load_ps(c00), b = _mm_load_ps(c01), cc = _mm_load_ps(c10), d = _mm_load_ps(c11);
+    const __m128 t01 = pairs(0, 0), t23 = pairs(2, 0);
+    const __m128 b01 = pairs(0, level.stride), b23 = pairs(2, level.stride);
+    const __m128 a = _mm_shuffle_ps(t01, t23, _MM_SHUFFLE(2, 0, 2, 0));  // I(x, y) of the four lanes
+    const __m128 b = _mm_shuffle_ps(t01, t23, _MM_SHUFFLE(3, 1, 3, 1));  // I(x + 1, y)
+    const __m128 cc = _mm_shuffle_ps(b01, b23, _MM_SHUFFLE(2, 0, 2, 0));  // I(x, y + 1)
+    const __m128 d = _mm_shuffle_ps(b01, b23, _MM_SHUFFLE(3, 1, 3, 1));  // I(x + 1, y + 1)
     const __m128 top = _mm_add_ps(a, _mm_mul_ps(fx, _mm_sub_ps(b, a)));
     const __m128 bottom = _mm_add_ps(cc, _mm_mul_ps(fx, _mm_sub_ps(d, cc)));
     const __m128 x = _mm_mul_ps(_mm_sub_ps(_mm_add_ps(top, _mm_mul_ps(fy, _mm_sub_ps(bottom, top))), vref),
