@@ -4,7 +4,7 @@ add_subdirectory(mapping)
 
 add_library(mcvo_vo STATIC
   options.cpp pyramid.cpp selection.cpp tracker.cpp depth_init.cpp rig_stereo.cpp synthetic.cpp
-  local_mapper.cpp system.cpp run_output.cpp)
+  local_mapper.cpp system.cpp run_output.cpp soak.cpp)
 add_library(mcvo::vo ALIAS mcvo_vo)
 target_include_directories(mcvo_vo PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mcvo_vo
@@ -18,7 +18,7 @@ target_compile_definitions(mcvo_vo PUBLIC MCVO_VO_HAVE_WINDOW_OPTIMIZER=1)
 
 mcvo_add_test(mcvo_vo_tests PREFIX vo.
   SOURCES options_test.cpp pyramid_test.cpp selection_test.cpp tracker_test.cpp system_test.cpp
-          local_mapper_test.cpp photometric_test.cpp
+          local_mapper_test.cpp photometric_test.cpp soak_test.cpp
   LIBS mcvo::vo)
 
 # Memory over a long run on the synthetic world (docs/robustness.md); not a test, a measurement.

@@ -28,6 +28,7 @@
 #include "vo/options.hpp"
 #include "vo/run_output.hpp"
 #include "vo/synthetic.hpp"
+#include "vo/soak.hpp"
 #include "vo/system.hpp"
 
 namespace mcvo::cli {
@@ -431,6 +432,42 @@ void bench_track(const BenchArgs& a) {
                                  " --out " + a.out + "` on " + runner::utc_now() + ".\n\n```\n" + os.str() + "```\n");
   }
 }
+struct SoakArgs {
+  double seconds = 60;
+  int width = 640, height = 480, every = 100;
+  std::vector<std::string> sets;
+};
+
+// Memory over a long run (vo/soak.hpp): the resident set every `every` frames and its growth after
+// the first 10 s, when the window and the pools have filled.
+void bench_soak(const SoakArgs& a) {
+  if (!(a.seconds >= 1 && a.seconds <= 3600))
+    throw InputError("mcvo bench soak", 0, "--seconds", "a driven time in [1, 3600] s");
+  vo::SoakOptions so;
+  so.frames = static_cast<int>(std::lround(a.seconds * 20.0));  // the synthetic rig runs at 20 Hz
+  so.every = a.every;
+  so.width = a.width;
+  so.height = a.height;
+  if (const std::string e = so.check(); !e.empty()) throw InputError("mcvo bench soak", 0, "--width/--height/--every", e);
+  const vo::VoOptions options = vo::load_vo_options("", a.sets);
+  const BuildInfo& b = build_info();
+  std::cout << "mcvo bench soak: stereo rig " << a.width << "x" << a.height << ", 20 Hz, " << so.frames
+            << " frames in circles of the synthetic box; binary " << b.source() << "; cpu " << cpu_model_name()
+            << "; load average " << load_average() << " before\n"
+            << "| frame | driven (s) | RSS (MiB) | peak RSS (MiB) | keyframes | segments | lost frames | mapper runs |\n"
+            << "|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  const auto rows = vo::run_soak(so, options, [](const vo::SoakRow& r) {
+    char line[200];
+    std::snprintf(line, sizeof line, "| %d | %.1f | %.1f | %.1f | %d | %d | %d | %d |", r.frame, r.t_s, r.rss_mib,
+                  r.peak_rss_mib, r.keyframes, r.segments, r.lost_frames, r.mapper_runs);
+    std::cout << line << std::endl;
+  });
+  constexpr double kWarmupS = 10.0;
+  std::cout << "RSS growth after the first " << kWarmupS << " s: " << vo::rss_growth_mib_per_min(rows, kWarmupS)
+            << " MiB per minute of driving; peak " << rows.back().peak_rss_mib << " MiB; load average "
+            << load_average() << " after\n";
+}
+
 }  // namespace
 
 void register_run_commands(CLI::App& app, CLI::App& bench) {
@@ -478,6 +515,17 @@ void register_run_commands(CLI::App& app, CLI::App& bench) {
   bt->add_option("--repeat", bargs->repeat, "Runs per camera count; the row reports their median (default 3)");
   bt->add_option("--set", bargs->sets, "Override a VO option");
   bt->callback([bargs] { bench_track(*bargs); });
+
+  auto sargs = std::make_shared<SoakArgs>();
+  CLI::App* bs = bench.add_subcommand(
+      "soak", "Memory over a long VO run on the synthetic world (no renderer, no disk): RSS every K frames and its "
+              "growth after the first 10 s");
+  bs->add_option("--seconds", sargs->seconds, "Driven time (default 60)");
+  bs->add_option("--width", sargs->width, "Image width (default 640)");
+  bs->add_option("--height", sargs->height, "Image height (default 480)");
+  bs->add_option("--every", sargs->every, "A row every K frames (default 100)");
+  bs->add_option("--set", sargs->sets, "Override a VO option");
+  bs->callback([sargs] { bench_soak(*sargs); });
   register_window_bench(bench);
 }
 
