@@ -16,11 +16,6 @@
 namespace mcvo::vo {
 namespace {
 
-// Points ahead of the one being evaluated whose image rows are fetched early: the reads of one
-// point's pattern miss the caches (a 640x480 level is 1.2 MB per camera and every evaluation
-// sweeps it), and a point's ~500 instructions leave the processor no room to overlap the misses
-// of the next; fetching ahead does.
-constexpr int kPrefetchAhead = 6;
 // Points per chunk: enough to keep a chunk's fixed cost (pose products, setup) small, few enough
 // that the 2-5 levels' chunks spread evenly over the threads.
 constexpr int kChunkPoints = 256;
@@ -288,22 +283,6 @@ void Tracker::ChunkSums::clear() {
   points = inlier_points = 0;
 }
 
-namespace {
-
-void prefetch_pattern_rows(const float* image, size_t stride, int cols, int rows, const Vec2& uv) {
-  const int x0 = static_cast<int>(std::floor(uv.x())), y0 = static_cast<int>(std::floor(uv.y()));
-  if (!(x0 - kPatternRadius >= 0 && y0 - kPatternRadius >= 0 && x0 + kPatternRadius + 1 < cols &&
-        y0 + kPatternRadius + 1 < rows))
-    return;
-  // The pattern's bilinear supports cover rows y0-2..y0+3 and columns x0-2..x0+3.
-  for (int dy = -kPatternRadius; dy <= kPatternRadius + 1; ++dy) {
-    const float* row = image + static_cast<ptrdiff_t>(y0 + dy) * static_cast<ptrdiff_t>(stride);
-    __builtin_prefetch(row + x0 - kPatternRadius);
-    __builtin_prefetch(row + x0 + kPatternRadius + 1);
-  }
-}
-
-}  // namespace
 
 // The fast path. Per point, in double: the projection and its derivatives by the pose (2x6), and
 // the light factor s with its derivative (active illumination). Per pattern pixel, in float: one
@@ -353,18 +332,9 @@ void Tracker::evaluate_packed(int level, int c, int begin, int end, const FrameP
   }
   const bool level0_flow = level == 0 && flow;
   const Vec3 t_rf = R_cb * t_th + t_cb;
-  const float* image0 = im.ptr<float>(0);
-  auto prefetch = [&](int j) {
-    const double* g = &pk.geo[4 * j];
-    Vec2 q;
-    if (project(R * Vec3(g[0], g[1], g[2]) + t * g[3], &q, nullptr))
-      prefetch_pattern_rows(image0, stride, im.cols, im.rows, q);
-  };
-  for (int j = begin; j < std::min(end, begin + kPrefetchAhead); ++j) prefetch(j);
   Eigen::Matrix<double, 8, 8>* Hc = &sums->H;
   Eigen::Matrix<double, 8, 1>* bc = &sums->b;
   for (int i = begin; i < end; ++i) {
-    if (i + kPrefetchAhead < end) prefetch(i + kPrefetchAhead);
     const double* g = &pk.geo[4 * i];
     const Vec3 P(g[0], g[1], g[2]);
     const double rho = g[3];
