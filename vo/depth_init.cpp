@@ -10,13 +10,13 @@ namespace mcvo::vo {
 
 std::vector<double> stereo_depths(const CameraPyramid& host, const Camera& hc, const CameraPyramid& partner,
                                   const Camera& pc, const SE3& T_ph, const std::vector<Vec2>& pixels,
-                                  const DepthOptions& o, int num_threads) {
+                                  const DepthOptions& o) {
   PlaneSweepOptions po;
   po.rho_min = o.rho_min;
   po.rho_max = o.rho_max;
   po.min_zncc = o.min_zncc;
   po.uniqueness_ratio = o.uniqueness_ratio;
-  po.num_threads = num_threads;
+  po.num_threads = o.num_threads;
   // The pyramids' own levels feed the coarse sweep.
   const auto res =
       plane_sweep(host.image[0], hc, partner.image[0], pc, T_ph, pixels, po, &host.image, &partner.image);
@@ -27,13 +27,12 @@ std::vector<double> stereo_depths(const CameraPyramid& host, const Camera& hc, c
 }
 
 std::vector<double> partner_stereo_depths(const FramePyramids& frame, const Rig& rig, int cam,
-                                          const std::vector<Vec2>& pixels, const DepthOptions& options,
-                                          int num_threads) {
+                                          const std::vector<Vec2>& pixels, const DepthOptions& options) {
   const int j = rig.cameras[cam].stereo_partner;
   if (j < 0) return std::vector<double>(pixels.size(), 0.0);
   const SE3 T_partner_host = rig.cameras[j].T_body_cam.inverse() * rig.cameras[cam].T_body_cam;
   return stereo_depths(frame.cams[cam], rig.cameras[cam].camera, frame.cams[j], rig.cameras[j].camera, T_partner_host,
-                       pixels, options, num_threads);
+                       pixels, options);
 }
 
 std::vector<double> groundtruth_depths(const ImageF& depth, const Camera& cam, const std::vector<Vec2>& pixels) {

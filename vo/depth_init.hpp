@@ -11,20 +11,16 @@
 
 namespace mcvo::vo {
 
-// Plane-sweep threads when the caller names none. The result is the same for any count.
-inline constexpr int kDefaultStereoThreads = 2;
-
 // Inverse distance per pixel (0 where no depth was found).
 std::vector<double> stereo_depths(const CameraPyramid& host, const Camera& host_camera,
                                   const CameraPyramid& partner, const Camera& partner_camera,
                                   const SE3& T_partner_host, const std::vector<Vec2>& pixels,
-                                  const DepthOptions& options, int num_threads = kDefaultStereoThreads);
+                                  const DepthOptions& options);
 
 // The same for camera `cam` of a multi-frame against its rig partner (all zero without one): the
 // keyframe's path, one call for the system and its tests.
 std::vector<double> partner_stereo_depths(const FramePyramids& frame, const Rig& rig, int cam,
-                                          const std::vector<Vec2>& pixels, const DepthOptions& options,
-                                          int num_threads = kDefaultStereoThreads);
+                                          const std::vector<Vec2>& pixels, const DepthOptions& options);
 
 // Ground-truth inverse distance from a z-depth image, 0 where invalid or where the depth jumps
 // within the pattern's 5x5 support (more than 5 % per pixel step).

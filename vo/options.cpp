@@ -146,6 +146,7 @@ void read_depth(ConfigReader& c, DepthOptions& d) {
   c.read("uniqueness_ratio", d.uniqueness_ratio,
          "accept a match if (1 - best ZNCC) <= ratio * (1 - best ZNCC outside the best peak)", 0, 1);
   c.read("min_points", d.min_points, "initialised points needed to (re)initialise", 1);
+  c.read("num_threads", d.num_threads, "plane-sweep threads (the depths are the same for any count)", 1, 64);
   c.read("pair_min_overlap", d.pair_min_overlap,
          "a camera without a declared stereo partner sweeps against every camera whose view overlaps at least "
          "this share of its samples, best first (core/rig_overlap.hpp); 1: declared partners only",

@@ -94,6 +94,7 @@ struct DepthOptions {
   double min_zncc = 0.85;         // best match score
   double uniqueness_ratio = 0.5;  // plane sweep: accept if (1 - best) <= ratio * (1 - second best)
   int min_points = 100;           // fewer initialised points: cannot initialise
+  int num_threads = 2;            // plane-sweep threads (the depths are the same for any count)
   double pair_min_overlap = 0.1;  // a camera without a declared partner sweeps against every camera
                                   // whose view overlaps at least this share (core/rig_overlap.hpp)
   std::string check() const;

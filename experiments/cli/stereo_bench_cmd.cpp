@@ -158,7 +158,7 @@ void bench_dataset(const std::string& path, const StereoBenchArgs& a, const vo::
     const double cpu0 = process_cpu_ms();
     for (size_t j = 0; j < d.jobs.size(); ++j)
       rho[j] = vo::partner_stereo_depths(d.pyramids[d.jobs[j].frame], d.rig, d.jobs[j].camera, d.jobs[j].pixels,
-                                         o.depth, a.threads);
+                                         o.depth);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     per_job_ms.push_back(ms / d.jobs.size());
     per_job_cpu_ms.push_back((process_cpu_ms() - cpu0) / d.jobs.size());
@@ -189,7 +189,8 @@ void bench_stereo(const StereoBenchArgs& a) {
   if (a.repeat < 1) throw InputError("mcvo bench stereo", 0, "--repeat", "an integer >= 1");
   if (a.frames < 1 || a.every < 1) throw InputError("mcvo bench stereo", 0, "--frames/--every", "integers >= 1");
   if (a.threads < 1) throw InputError("mcvo bench stereo", 0, "--threads", "an integer >= 1");
-  const vo::VoOptions o = vo::load_vo_options("", a.sets);
+  vo::VoOptions o = vo::load_vo_options("", a.sets);
+  o.depth.num_threads = a.threads;
   std::unique_ptr<std::ofstream> dump;
   if (!a.dump.empty()) dump = std::make_unique<std::ofstream>(a.dump);
   const BuildInfo& b = build_info();
