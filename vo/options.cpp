@@ -128,6 +128,9 @@ void read_tracker(ConfigReader& c, TrackerOptions& t) {
   c.read("coarse_screen_iterations", t.coarse_screen_iterations, "LM iterations per hypothesis on the coarsest level", 0, 50);
   c.read("max_step_m", t.max_step_m, "translation away from the initial guess (prediction) beyond which tracking diverged", 1e-9);
   c.read("converged_px", t.converged_px, "a level stops when its step moves the points by less (level pixels)", 1e-6, 10);
+  c.read("num_threads", t.num_threads,
+         "threads of each energy evaluation (fixed chunks added in a fixed order: the same result for any count)", 1,
+         64);
 }
 
 void read_keyframes(ConfigReader& c, KeyframeOptions& k) {

@@ -75,6 +75,7 @@ struct TrackerOptions {
   int coarse_screen_iterations = 3;    // LM iterations per hypothesis on the coarsest level
   double max_step_m = 3.0;             // moving this far from the prediction is divergence
   double converged_px = 0.05;          // a level stops when its step moves the points by less (level px)
+  int num_threads = 2;                 // threads of each energy evaluation (same result for any count)
   std::string check() const;
 };
 

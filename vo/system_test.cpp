@@ -122,10 +122,11 @@ TEST(VoSystem, AllBlackNeverGivesAPose) {
 namespace mcvo::vo {
 namespace {
 
-std::vector<FrameStatus> drive_with_mapper(bool threaded, int frames) {
+std::vector<FrameStatus> drive_with_mapper(bool threaded, int frames, int threads_per_stage = 2) {
   const Rig rig = small_rig("stereo");
   VoOptions o;
   o.mapper.threaded = threaded;
+  o.tracker.num_threads = o.depth.num_threads = o.mapper.num_threads = threads_per_stage;
   o.mapper.window = 4;
   o.selection.points_per_camera = 600;
   VoSystem vo(rig, o);
@@ -166,6 +167,26 @@ TEST(VoSystem, InlineMapperRunsRepeatAndTrack) {
   }
   std::sort(et.begin(), et.end());
   EXPECT_LT(et[et.size() / 2], 0.02);
+}
+
+// The tracker, the plane sweep and the native window solver each split their work into fixed
+// chunks added in a fixed order, so the whole synchronous VO gives the same bits with one thread
+// per stage as with two or three (the default is two).
+TEST(VoSystem, ThreadCountsDoNotChangeTheTrajectory) {
+  const int n = 10;
+  const auto one = drive_with_mapper(false, n, 1);
+  for (int threads : {2, 3}) {
+    const auto many = drive_with_mapper(false, n, threads);
+    ASSERT_EQ(one.size(), many.size());
+    for (size_t k = 0; k < one.size(); ++k) {
+      ASSERT_TRUE(one[k].has_pose) << "frame " << k << ": " << one[k].failure;
+      ASSERT_EQ(one[k].has_pose, many[k].has_pose);
+      EXPECT_EQ(one[k].is_keyframe, many[k].is_keyframe) << "frame " << k;
+      EXPECT_EQ(one[k].T_world_body.translation(), many[k].T_world_body.translation())
+          << "frame " << k << ", " << threads << " threads";
+      EXPECT_EQ(one[k].T_world_body.quat().coeffs(), many[k].T_world_body.quat().coeffs()) << "frame " << k;
+    }
+  }
 }
 
 // The mapper in its own thread: every frame tracked and frame-to-frame motion as accurate as
