@@ -12,6 +12,20 @@
 
 namespace mcvo::vo {
 
+// The next pyramid level of a CV_32F image: each pixel the mean of a 2x2 block (an odd last row or
+// column is dropped). One definition for the VO's pyramids and the plane sweep's coarse levels.
+inline cv::Mat half_resolution(const cv::Mat& im) {
+  const int w = im.cols / 2, h = im.rows / 2;
+  cv::Mat out(h, w, CV_32F);
+  for (int y = 0; y < h; ++y) {
+    const float* r0 = im.ptr<float>(2 * y);
+    const float* r1 = im.ptr<float>(2 * y + 1);
+    float* o = out.ptr<float>(y);
+    for (int x = 0; x < w; ++x) o[x] = 0.25f * (r0[2 * x] + r0[2 * x + 1] + r1[2 * x] + r1[2 * x + 1]);
+  }
+  return out;
+}
+
 // DSO's 8-pixel spread pattern around a point (dx, dy).
 inline constexpr std::array<std::array<int, 2>, 8> kPattern = {{
     {0, -2}, {-1, -1}, {1, -1}, {-2, 0}, {0, 0}, {2, 0}, {-1, 1}, {0, 2}}};

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "core/rig.hpp"
+#include "vo/photometric.hpp"
 
 namespace mcvo::vo {
 
@@ -36,18 +37,6 @@ void image_gradients(const cv::Mat& im, cv::Mat* gx, cv::Mat* gy) {
   }
 }
 
-static cv::Mat half(const cv::Mat& im) {
-  const int w = im.cols / 2, h = im.rows / 2;
-  cv::Mat out(h, w, CV_32F);
-  for (int y = 0; y < h; ++y) {
-    const float* r0 = im.ptr<float>(2 * y);
-    const float* r1 = im.ptr<float>(2 * y + 1);
-    float* o = out.ptr<float>(y);
-    for (int x = 0; x < w; ++x) o[x] = 0.25f * (r0[2 * x] + r0[2 * x + 1] + r1[2 * x] + r1[2 * x + 1]);
-  }
-  return out;
-}
-
 CameraPyramid build_pyramid(const cv::Mat& image32f, const Camera& camera, int levels, double exposure_s,
                             bool gradients) {
   if (image32f.type() != CV_32F) throw std::invalid_argument("build_pyramid: expected CV_32F");
@@ -57,7 +46,7 @@ CameraPyramid build_pyramid(const cv::Mat& image32f, const Camera& camera, int l
   for (int l = 0; l < levels; ++l) {
     if (l > 0) {
       if (cur.cols / 2 < 8 || cur.rows / 2 < 8) break;
-      cur = half(cur);
+      cur = half_resolution(cur);
     }
     p.image.push_back(cur);
     p.camera.push_back(camera.scaled(l));

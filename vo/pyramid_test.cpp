@@ -102,9 +102,10 @@ TEST(Photometric, LampIrradianceAndItsDerivatives) {
         EXPECT_NEAR((lamp_irradiance(lamps, P + e, n) - lamp_irradiance(lamps, P - e, n)) / (2 * h), dP(i),
                     1e-6 * std::max(1.0, std::abs(dP(i))))
             << P.transpose() << " | " << n.transpose() << " d/dP" << i;
-        if (n.squaredNorm() > 0)
+        if (n.squaredNorm() > 0) {  // braces: EXPECT_NEAR expands to an if/else
           EXPECT_NEAR((lamp_irradiance(lamps, P, n + e) - lamp_irradiance(lamps, P, n - e)) / (2 * h), dn(i),
                       1e-6 * std::max(1.0, std::abs(dn(i))));
+        }
       }
     }
 }

@@ -14,6 +14,8 @@
 #include <emmintrin.h>
 #endif
 
+#include "vo/photometric.hpp"
+
 namespace mcvo::vo {
 
 std::string PlaneSweepOptions::check() const {
@@ -533,18 +535,6 @@ class Sweeper {
 };
 
 // Level 0 and the halvings up to `levels` - 1: the given pyramid's where it has them.
-cv::Mat half(const cv::Mat& im) {
-  const int w = im.cols / 2, h = im.rows / 2;
-  cv::Mat out(h, w, CV_32F);
-  for (int y = 0; y < h; ++y) {
-    const float* r0 = im.ptr<float>(2 * y);
-    const float* r1 = im.ptr<float>(2 * y + 1);
-    float* o = out.ptr<float>(y);
-    for (int x = 0; x < w; ++x) o[x] = 0.25f * (r0[2 * x] + r0[2 * x + 1] + r1[2 * x] + r1[2 * x + 1]);
-  }
-  return out;
-}
-
 std::vector<cv::Mat> levels_of(const cv::Mat& image, const std::vector<cv::Mat>* given, int levels, int min_side) {
   std::vector<cv::Mat> out{image};
   for (int l = 1; l < levels; ++l) {
@@ -552,7 +542,7 @@ std::vector<cv::Mat> levels_of(const cv::Mat& image, const std::vector<cv::Mat>*
       out.push_back((*given)[l]);
     } else {
       if (out.back().cols / 2 < min_side || out.back().rows / 2 < min_side) break;
-      out.push_back(half(out.back()));
+      out.push_back(half_resolution(out.back()));
     }
   }
   return out;
