@@ -96,15 +96,17 @@ def main():
                 keep = [x for x in xs if pts.get(x) is not None]
                 px = [number(x) for x in keep]
                 py = [pts[x] for x in keep]
-                if has_ci:
-                    ax.errorbar(px, py, yerr=[err[x] for x in keep], marker="o", capsize=3, label=label)
+                ye = [err[x] for x in keep]
+                # matplotlib's errorbar fails when no half-width is finite (every cell n = 1).
+                if has_ci and any(math.isfinite(e) for e in ye):
+                    ax.errorbar(px, py, yerr=ye, marker="o", capsize=3, label=label)
                 else:
                     ax.plot(px, py, marker="o", label=label)
             else:
                 px = [i + (gi - (len(groups) - 1) / 2) * width for i, x in enumerate(xs)]
                 py = [pts.get(x) if pts.get(x) is not None else 0.0 for x in xs]
                 ye = [err.get(x, math.nan) if pts.get(x) is not None else math.nan for x in xs]
-                if has_ci:
+                if has_ci and any(math.isfinite(e) for e in ye):
                     ax.bar(px, py, width=width, yerr=ye, capsize=3, label=label)
                 else:
                     ax.bar(px, py, width=width, label=label)

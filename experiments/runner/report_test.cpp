@@ -1,5 +1,8 @@
 #include "experiments/runner/report.hpp"
 
+#include <cstdlib>
+#include <fstream>
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -90,6 +93,23 @@ TEST(Report, SelectColumnsKeepsOrderAndLabels) {
   const Table s = select_columns(t, {"c", "a", "zz"}, {"C", "A", "Z"});
   EXPECT_EQ(s.header, (std::vector<std::string>{"C", "A", "Z"}));
   EXPECT_EQ(s.rows.at(0), (std::vector<std::string>{"3", "1", ""}));
+}
+
+// A one-seed sweep has no interval anywhere (every _ci95 cell empty): the plots are still drawn
+// (matplotlib's errorbar raised StopIteration on all-NaN half-widths and the sweep lost its plots).
+TEST(PlotSweep, OneSeedTableWithoutIntervalsIsPlotted) {
+  TempDir tmp;
+  {
+    std::ofstream csv(tmp.path() / "aggregate.csv");
+    csv << "lighting,num_cameras,success_rate,success_rate_ci95,success_rate_n\n"
+        << "day,2,1,,1\nday,4,1,,1\nnir,2,1,,1\nnir,4,0.9958,,1\n";
+  }
+  const fs::path script = test::source_dir() / "experiments/report/plot_sweep.py";
+  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' --csv '" + (tmp.path() / "aggregate.csv").string() +
+                          "' --x num_cameras --group lighting --metrics success_rate --out '" +
+                          (tmp.path() / "plots").string() + "' > '" + (tmp.path() / "log.txt").string() + "' 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  EXPECT_TRUE(fs::exists(tmp.path() / "plots" / "success_rate.png"));
 }
 
 }  // namespace
