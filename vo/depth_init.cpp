@@ -5,6 +5,7 @@
 
 #include "vo/photometric.hpp"
 #include "vo/mapping/plane_sweep.hpp"
+#include "vo/rig_stereo.hpp"
 
 namespace mcvo::vo {
 
@@ -29,10 +30,9 @@ std::vector<double> stereo_depths(const CameraPyramid& host, const Camera& hc, c
 std::vector<double> partner_stereo_depths(const FramePyramids& frame, const Rig& rig, int cam,
                                           const std::vector<Vec2>& pixels, const DepthOptions& options) {
   const int j = rig.cameras[cam].stereo_partner;
-  if (j < 0) return std::vector<double>(pixels.size(), 0.0);
-  const SE3 T_partner_host = rig.cameras[j].T_body_cam.inverse() * rig.cameras[cam].T_body_cam;
-  return stereo_depths(frame.cams[cam], rig.cameras[cam].camera, frame.cams[j], rig.cameras[j].camera, T_partner_host,
-                       pixels, options);
+  const std::vector<StereoPartner> partner =
+      j < 0 ? std::vector<StereoPartner>{} : std::vector<StereoPartner>{{j, 0.0}};
+  return rig_stereo_depths(frame, rig, cam, partner, pixels, options);
 }
 
 std::vector<double> groundtruth_depths(const ImageF& depth, const Camera& cam, const std::vector<Vec2>& pixels) {

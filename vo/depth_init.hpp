@@ -17,8 +17,8 @@ std::vector<double> stereo_depths(const CameraPyramid& host, const Camera& host_
                                   const SE3& T_partner_host, const std::vector<Vec2>& pixels,
                                   const DepthOptions& options);
 
-// The same for camera `cam` of a multi-frame against its rig partner (all zero without one): the
-// keyframe's path, one call for the system and its tests.
+// The same for camera `cam` of a multi-frame against its declared rig partner (all zero without
+// one): rig_stereo_depths with that partner alone, for tests and `mcvo bench stereo`.
 std::vector<double> partner_stereo_depths(const FramePyramids& frame, const Rig& rig, int cam,
                                           const std::vector<Vec2>& pixels, const DepthOptions& options);
 

@@ -64,7 +64,7 @@ VoSystem::VoSystem(const Rig& rig, const VoOptions& options) : rig_(rig), option
   if (options_.photometric.calibration) photometric_ = PhotometricModel(rig_, pyramid_levels_);
   // Fixed by the rig's geometry: declared pairs, else the cameras whose views overlap.
   stereo_partners_ = stereo_partners(rig_, options_.depth.pair_min_overlap);
-  tracker_ = std::make_unique<Tracker>(rig_, options_.photometric, options_.tracker, options_.tracker.num_threads);
+  tracker_ = std::make_unique<Tracker>(rig_, options_.photometric, options_.tracker);
   mapper_ = std::make_unique<LocalMapper>(rig_, options_);
 }
 

@@ -118,10 +118,9 @@ struct Tracker::Threads {
 
 Tracker::~Tracker() = default;
 
-Tracker::Tracker(const Rig& rig, const PhotometricOptions& photometric, const TrackerOptions& options,
-                 int num_threads)
+Tracker::Tracker(const Rig& rig, const PhotometricOptions& photometric, const TrackerOptions& options)
     : rig_(rig), photo_(photometric), opt_(options) {
-  if (num_threads > 1) threads_ = std::make_unique<Threads>(num_threads);
+  if (options.num_threads > 1) threads_ = std::make_unique<Threads>(options.num_threads);
   for (const auto& c : rig_.cameras) {
     T_cam_body_.push_back(c.T_body_cam.inverse());
     lamps_.push_back(photo_.active_illumination ? lamps_in_camera(rig_.illuminators, T_cam_body_.back())

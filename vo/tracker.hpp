@@ -77,15 +77,11 @@ struct TrackResult {
   double mean_flow = 0, mean_flow_rotation_free = 0;  // pixels at level 0, over inlier points
 };
 
-// Threads of the alignment when the caller does not say (tracker.num_threads once options.hpp has it).
-inline constexpr int kDefaultTrackerThreads = 2;
-
 class Tracker {
  public:
-  // num_threads: threads of each energy evaluation (1: the calling thread only). The result does not
-  // depend on it: the points are cut into fixed chunks whose sums are added in a fixed order.
-  Tracker(const Rig& rig, const PhotometricOptions& photometric, const TrackerOptions& options,
-          int num_threads = kDefaultTrackerThreads);
+  // options.num_threads: threads of each energy evaluation (1: the calling thread only). The result
+  // does not depend on it: the points are cut into fixed chunks whose sums are added in a fixed order.
+  Tracker(const Rig& rig, const PhotometricOptions& photometric, const TrackerOptions& options);
   ~Tracker();
 
   // Builds per-level point sets from a keyframe's active points.

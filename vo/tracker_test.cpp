@@ -265,7 +265,9 @@ TEST(Tracker, ThreadCountDoesNotChangeTheResult) {
   std::vector<TrackResult> results;
   std::vector<std::vector<Tracker::Linearization>> lins;
   for (int threads : {1, 2, 3}) {
-    Tracker tracker(step.rig, step.o.photometric, step.o.tracker, threads);
+    TrackerOptions to = step.o.tracker;
+    to.num_threads = threads;
+    Tracker tracker(step.rig, step.o.photometric, to);
     tracker.set_reference(step.kf);
     results.push_back(tracker.track(step.target, step.init));
     lins.emplace_back();
