@@ -125,6 +125,10 @@ void read_tracker(ConfigReader& c, TrackerOptions& t) {
   c.read("start_speeds_mps", t.start_speeds_mps,
          "forward speeds (body x) tried as hypotheses while no velocity is known (first frame after init)", 0, 20,
          -100, 100);
+  c.read("restart_prediction_max_s", t.restart_prediction_max_s,
+         "after a loss, a gap up to this long starts the new segment at the constant-velocity prediction and keeps "
+         "the velocity (longer: at the last pose, no velocity)",
+         0, 10);
   c.read("coarse_screen_iterations", t.coarse_screen_iterations, "LM iterations per hypothesis on the coarsest level", 0, 50);
   c.read("max_step_m", t.max_step_m, "translation away from the initial guess (prediction) beyond which tracking diverged", 1e-9);
   c.read("converged_px", t.converged_px, "a level stops when its step moves the points by less (level pixels)", 1e-6, 10);

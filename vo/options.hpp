@@ -72,6 +72,10 @@ struct TrackerOptions {
   // first frame after a (re)initialisation): the rig may start at speed, and zero motion can be
   // a deep local minimum (measured under NIR: the light pool that moves with the rig).
   std::vector<double> start_speeds_mps = {-5, 2.5, 5, 10, 15, 20, 30};
+  // After a loss the new segment starts at the constant-velocity prediction from the last two
+  // tracked frames and keeps that velocity, if the gap is at most this long (else at the last
+  // pose, with no velocity): a vehicle does not stop because its VO lost a frame.
+  double restart_prediction_max_s = 0.5;
   int coarse_screen_iterations = 3;    // LM iterations per hypothesis on the coarsest level
   double max_step_m = 3.0;             // moving this far from the prediction is divergence
   double converged_px = 0.05;          // a level stops when its step moves the points by less (level px)

@@ -184,6 +184,15 @@ bool VoSystem::make_keyframe(const MultiFrame& frame, FramePyramids pyr, const S
   return true;
 }
 
+bool VoSystem::predicted_restart(int64_t t_ns, SE3* T_world_body) const {
+  const auto& [t_a, T_a] = before_loss_[0];
+  const auto& [t_b, T_b] = before_loss_[1];
+  const double dt_ab = ns_to_s(t_b - t_a), gap = ns_to_s(t_ns - t_b);
+  if (!(dt_ab > 0 && gap > 0 && gap <= options_.tracker.restart_prediction_max_s)) return false;
+  *T_world_body = T_b * scale_motion(T_a.inverse() * T_b, gap / dt_ab);
+  return true;
+}
+
 void VoSystem::lose(FrameStatus* st, const std::string& why) {
   st->quality = Quality::kLost;
   st->has_pose = false;
@@ -193,6 +202,8 @@ void VoSystem::lose(FrameStatus* st, const std::string& why) {
   reference_.reset();
   last_outliers_.clear();
   last_uv_.clear();
+  // A failed re-initialisation has no motion of its own: the one before the loss stays.
+  if (!recent_.empty()) before_loss_ = std::move(recent_);
   recent_.clear();
   last_good_rmse_ = 0;
   mapper_->reset();
@@ -217,6 +228,10 @@ FrameStatus VoSystem::process(const MultiFrame& frame) {
         T_wb = it->T_world_body;
         break;
       }
+    // After a short gap the new segment starts where the velocity before the loss predicts, and
+    // keeps that velocity as its motion model: frames lost in a fast turn were otherwise followed
+    // by a keyframe at a stale pose and a next frame tried only with straight-ahead hypotheses.
+    const bool predict = before_loss_.size() == 2 && predicted_restart(frame.t_ns, &T_wb);
     std::vector<AffineAB> aff(rig_.size());
     st.track_ms = ms_since(t0);
     st.track_cpu_ms = thread_cpu_ms() - cpu0;
@@ -226,7 +241,11 @@ FrameStatus VoSystem::process(const MultiFrame& frame) {
       st.quality = Quality::kGood;
       st.has_pose = true;
       st.T_world_body = T_wb;
-      recent_ = {{frame.t_ns, T_wb}};
+      if (predict)
+        recent_ = {before_loss_.back(), {frame.t_ns, T_wb}};
+      else
+        recent_ = {{frame.t_ns, T_wb}};
+      before_loss_.clear();
     } else {
       const std::string why = st.failure;
       lose(&st, why);

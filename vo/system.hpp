@@ -85,6 +85,9 @@ class VoSystem {
                      const std::vector<AffineAB>& affine, FrameStatus* st);
   void apply_mapper_updates();
   void lose(FrameStatus* st, const std::string& why);
+  // The pose at t_ns by constant velocity from before_loss_ (two poses) if the gap since the
+  // last of them is at most tracker.restart_prediction_max_s.
+  bool predicted_restart(int64_t t_ns, SE3* T_world_body) const;
 
   Rig rig_;
   VoOptions options_;
@@ -97,6 +100,9 @@ class VoSystem {
   std::vector<std::vector<Vec2>> last_uv_;
   // Motion model (current segment only).
   std::vector<std::pair<int64_t, SE3>> recent_;  // last two tracked poses
+  // The last two tracked poses before the latest loss: the velocity that predicts where the next
+  // segment starts and how it moves (a loss in a fast turn is followed by more of the turn).
+  std::vector<std::pair<int64_t, SE3>> before_loss_;
   std::vector<Vec2> last_affine_;            // (a relative to the reference, b) per camera
   double last_good_rmse_ = 0;
   bool lost_ = false;

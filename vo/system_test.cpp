@@ -100,6 +100,50 @@ TEST(VoSystem, BlackFramesAreLostThenReinitialised) {
   EXPECT_EQ(vo.segment_trajectory(1).size(), 3u);
 }
 
+// After a short gap the new segment starts where the velocity before the loss predicts (the rig
+// drives on while frames are lost) and keeps that velocity; with tracker.restart_prediction_max_s
+// = 0 it starts at the last pose. A turning drive: the prediction carries the rotation too.
+TEST(VoSystem, RestartAfterShortGapStartsAtThePredictedPose) {
+  const Rig rig = small_rig("stereo");
+  const SyntheticScene scene = make_box_scene(9);
+  for (const double max_gap_s : {0.5, 0.0}) {
+    VoOptions o;
+    o.mapper.enabled = false;
+    o.tracker.restart_prediction_max_s = max_gap_s;
+    VoSystem vo(rig, o);
+    SyntheticStream stream(rig, scene, 8, 5.0, 20.0);
+    MultiFrame f;
+    std::vector<FrameStatus> st;
+    for (int k = 0; k < 8; ++k) {
+      ASSERT_TRUE(stream.next(&f));
+      if (k == 3 || k == 4) {
+        SyntheticRenderOptions ro;
+        ro.black = true;
+        f = render_synthetic_frame(scene, rig, stream.pose(k), f.t_ns, ro);
+      }
+      st.push_back(vo.process(f));
+    }
+    ASSERT_TRUE(st[2].has_pose && st[5].has_pose && st[6].has_pose);
+    EXPECT_EQ(st[5].stage, Stage::kRelocalising);
+    EXPECT_EQ(vo.num_segments(), 2);
+    // Frames 2 -> 5: 3 x 0.25 m and 3 x 1 deg of yaw.
+    const double moved = (stream.pose(2).inverse() * stream.pose(5)).translation().norm();
+    const double start_err_t = rel_err_t(stream.pose(2), stream.pose(5), st[2].T_world_body, st[5].T_world_body);
+    const double start_err_r =
+        rel_err_r_deg(stream.pose(2), stream.pose(5), st[2].T_world_body, st[5].T_world_body);
+    if (max_gap_s > 0) {
+      // Constant velocity over 0.15 s of a constant-velocity drive: the tracking error only.
+      EXPECT_LT(start_err_t, 0.1 * moved) << "moved " << moved;
+      EXPECT_LT(start_err_r, 0.3);
+    } else {
+      EXPECT_NEAR(start_err_t, moved, 0.02);
+      EXPECT_NEAR(start_err_r, 3.0, 0.3);
+    }
+    // The frame after the restart is tracked relative to the new segment as before.
+    EXPECT_LT(rel_err_t(stream.pose(5), stream.pose(6), st[5].T_world_body, st[6].T_world_body), 0.02);
+  }
+}
+
 TEST(VoSystem, AllBlackNeverGivesAPose) {
   const Rig rig = small_rig("stereo");
   VoOptions o;
