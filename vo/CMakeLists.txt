@@ -18,7 +18,7 @@ target_compile_definitions(mcvo_vo PUBLIC MCVO_VO_HAVE_WINDOW_OPTIMIZER=1)
 
 mcvo_add_test(mcvo_vo_tests PREFIX vo.
   SOURCES options_test.cpp pyramid_test.cpp selection_test.cpp tracker_test.cpp system_test.cpp
-          local_mapper_test.cpp photometric_test.cpp soak_test.cpp
+          local_mapper_test.cpp photometric_test.cpp soak_test.cpp depth_init_test.cpp
   LIBS mcvo::vo)
 
 # Memory over a long run on the synthetic world (docs/robustness.md); not a test, a measurement.

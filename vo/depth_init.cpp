@@ -27,6 +27,31 @@ std::vector<double> stereo_depths(const CameraPyramid& host, const Camera& hc, c
   return out;
 }
 
+double inverse_depth_parallax_px(const Vec3& f, double rho, const SE3& T_oh, const Camera& other) {
+  // Central difference over +-1 % of rho: the projection is smooth there and the ratio is exact
+  // to second order.
+  constexpr double kEps = 0.01;
+  const Vec3 Rf = T_oh.rotation() * f;
+  Vec2 lo, hi;
+  if (!other.project(Vec3(Rf + rho * (1 - kEps) * T_oh.translation()), &lo) ||
+      !other.project(Vec3(Rf + rho * (1 + kEps) * T_oh.translation()), &hi))
+    return 0.0;
+  return (hi - lo).norm() / (2 * kEps);
+}
+
+std::vector<double> temporal_stereo_depths(const CameraPyramid& host, const Camera& hc, const CameraPyramid& older,
+                                           const Camera& oc, const SE3& T_oh, const std::vector<Vec2>& pixels,
+                                           const DepthOptions& o) {
+  std::vector<double> rho = stereo_depths(host, hc, older, oc, T_oh, pixels, o);
+  for (size_t i = 0; i < rho.size(); ++i) {
+    Vec3 f;
+    if (rho[i] > 0 && (!hc.unproject(pixels[i], &f) ||
+                       inverse_depth_parallax_px(f, rho[i], T_oh, oc) < o.temporal_min_parallax_px))
+      rho[i] = 0.0;
+  }
+  return rho;
+}
+
 std::vector<double> partner_stereo_depths(const FramePyramids& frame, const Rig& rig, int cam,
                                           const std::vector<Vec2>& pixels, const DepthOptions& options) {
   const int j = rig.cameras[cam].stereo_partner;

@@ -158,6 +158,13 @@ void read_depth(ConfigReader& c, DepthOptions& d) {
          "a camera without a declared stereo partner sweeps against every camera whose view overlaps at least "
          "this share of its samples, best first (core/rig_overlap.hpp); 1: declared partners only",
          0, 1);
+  c.read("temporal", d.temporal,
+         "temporal stereo: points static stereo left without depth are swept against the previous keyframe's "
+         "image of the same camera, with the tracked motion as the baseline");
+  c.read("temporal_min_parallax_px", d.temporal_min_parallax_px,
+         "temporal stereo keeps a point only if rho |du/drho| in the older image is at least this (a pixel of error "
+         "is then at most 1/this of rho; near the epipole it is not)",
+         0.1, 1000);
 }
 
 void read_mapper(ConfigReader& c, MapperOptions& m) {

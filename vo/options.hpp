@@ -102,6 +102,10 @@ struct DepthOptions {
   int num_threads = 2;            // plane-sweep threads (the depths are the same for any count)
   double pair_min_overlap = 0.1;  // a camera without a declared partner sweeps against every camera
                                   // whose view overlaps at least this share (core/rig_overlap.hpp)
+  // Temporal stereo: a new keyframe's points that static stereo left without depth are swept
+  // against the previous keyframe's image of the same camera, the tracked motion as baseline.
+  bool temporal = false;
+  double temporal_min_parallax_px = 8.0;  // keep a point only if rho |du/drho| >= this (px)
   std::string check() const;
 };
 

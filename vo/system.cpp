@@ -151,6 +151,7 @@ bool VoSystem::make_keyframe(const MultiFrame& frame, FramePyramids pyr, const S
       }
     } else {
       rho = rig_stereo_depths(kf->pyramids, rig_, c, stereo_partners_[c], px, options_.depth);
+      if (options_.depth.temporal && reference_) temporal_depths(*reference_, kf->pyramids, T_wb, c, px, &rho);
     }
     for (size_t i = 0; i < px.size(); ++i) {
       MapPoint p;
@@ -182,6 +183,25 @@ bool VoSystem::make_keyframe(const MultiFrame& frame, FramePyramids pyr, const S
   st->is_keyframe = true;
   st->keyframe_id = reference_->id;
   return true;
+}
+
+void VoSystem::temporal_depths(const Keyframe& older, const FramePyramids& pyr, const SE3& T_world_body, int c,
+                               const std::vector<Vec2>& px, std::vector<double>* rho) const {
+  std::vector<size_t> open;
+  std::vector<Vec2> open_px;
+  for (size_t i = 0; i < px.size(); ++i)
+    if (!((*rho)[i] > 0)) {
+      open.push_back(i);
+      open_px.push_back(px[i]);
+    }
+  if (open.empty()) return;
+  const SE3& T_bc = rig_.cameras[c].T_body_cam;
+  const SE3 T_older_host = (older.T_world_body * T_bc).inverse() * (T_world_body * T_bc);
+  const Camera& cam = rig_.cameras[c].camera;
+  const std::vector<double> found =
+      temporal_stereo_depths(pyr.cams[c], cam, older.pyramids.cams[c], cam, T_older_host, open_px, options_.depth);
+  for (size_t k = 0; k < open.size(); ++k)
+    if (found[k] > 0) (*rho)[open[k]] = found[k];
 }
 
 bool VoSystem::predicted_restart(int64_t t_ns, SE3* T_world_body) const {

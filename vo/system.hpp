@@ -85,6 +85,10 @@ class VoSystem {
                      const std::vector<AffineAB>& affine, FrameStatus* st);
   void apply_mapper_updates();
   void lose(FrameStatus* st, const std::string& why);
+  // Temporal stereo for camera c of a new keyframe at T_world_body: the pixels without depth in
+  // *rho swept against the older keyframe's image of the same camera.
+  void temporal_depths(const Keyframe& older, const FramePyramids& pyr, const SE3& T_world_body, int c,
+                       const std::vector<Vec2>& px, std::vector<double>* rho) const;
   // The pose at t_ns by constant velocity from before_loss_ (two poses) if the gap since the
   // last of them is at most tracker.restart_prediction_max_s.
   bool predicted_restart(int64_t t_ns, SE3* T_world_body) const;

@@ -4,7 +4,7 @@
 the group's runs where aggregate.csv has one (<metric>_ci95; none for a single run, which the
 legend says as "n=1"). Called by `mcvo sweep`; runnable by hand:
 
-  /usr/bin/python3 experiments/report/plot_sweep.py --csv results/cameras/aggregate.csv \
+  /usr/bin/python3 experiments/report/plot_sweep.py --csv results/sweep/aggregate.csv \
       --x num_cameras --group lighting --metrics success_rate,endpoint_drift_pct --out /tmp/plots
 """
 import argparse

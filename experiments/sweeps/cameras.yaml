@@ -2,7 +2,7 @@
 # rig (5 stereo pairs at 0, 72, 144, 216, 288 degrees), by day, NIR and unlit, five seeds (each
 # seed is another city and other noise; tables give the mean and a 95 % Student-t interval).
 # Each of the 6 datasets is rendered once with all 10 cameras; the VO runs on the first N.
-#   mcvo sweep experiments/sweeps/cameras.yaml --out results/cameras --jobs 2
+#   mcvo sweep experiments/sweeps/cameras.yaml --out results/sweep --jobs 2
 # Low resolution and 10 s sequences keep it to tens of minutes on 2 cores; raise rig.width /
 # rig.height / duration_s (e.g. --set 'set=[...]') for a closer look.
 name: cameras
