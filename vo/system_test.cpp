@@ -67,6 +67,22 @@ TEST(VoSystem, TracksSyntheticDriveWithStereoDepth) {
 
 // Black frames are lost (no pose), the system re-initialises at the next good frame with the
 // reset counted and a new segment, and the trajectory omits the lost frames.
+// Every frame of the stream through the VO, frames 3 and 4 rendered black (the sensor covered).
+std::vector<FrameStatus> drive_with_frames_3_and_4_black(VoSystem* vo, SyntheticStream* stream,
+                                                         const SyntheticScene& scene, const Rig& rig) {
+  std::vector<FrameStatus> st;
+  MultiFrame f;
+  for (int k = 0; stream->next(&f); ++k) {
+    if (k == 3 || k == 4) {
+      SyntheticRenderOptions ro;
+      ro.black = true;
+      f = render_synthetic_frame(scene, rig, stream->pose(k), f.t_ns, ro);
+    }
+    st.push_back(vo->process(f));
+  }
+  return st;
+}
+
 TEST(VoSystem, BlackFramesAreLostThenReinitialised) {
   const Rig rig = small_rig("stereo");
   VoOptions o;
@@ -74,15 +90,10 @@ TEST(VoSystem, BlackFramesAreLostThenReinitialised) {
   VoSystem vo(rig, o);
   const SyntheticScene scene = make_box_scene(9);
   SyntheticStream stream(rig, scene, 8, 5.0);
-  MultiFrame f;
+  const std::vector<FrameStatus> st = drive_with_frames_3_and_4_black(&vo, &stream, scene, rig);
+  ASSERT_EQ(st.size(), 8u);
   for (int k = 0; k < 8; ++k) {
-    ASSERT_TRUE(stream.next(&f));
-    if (k == 3 || k == 4) {
-      SyntheticRenderOptions ro;
-      ro.black = true;
-      f = render_synthetic_frame(scene, rig, stream.pose(k), f.t_ns, ro);
-    }
-    const FrameStatus s = vo.process(f);
+    const FrameStatus& s = st[k];
     if (k == 3 || k == 4) {
       EXPECT_EQ(s.quality, Quality::kLost) << "frame " << k;
       EXPECT_FALSE(s.has_pose);
@@ -112,17 +123,8 @@ TEST(VoSystem, RestartAfterShortGapStartsAtThePredictedPose) {
     o.tracker.restart_prediction_max_s = max_gap_s;
     VoSystem vo(rig, o);
     SyntheticStream stream(rig, scene, 8, 5.0, 20.0);
-    MultiFrame f;
-    std::vector<FrameStatus> st;
-    for (int k = 0; k < 8; ++k) {
-      ASSERT_TRUE(stream.next(&f));
-      if (k == 3 || k == 4) {
-        SyntheticRenderOptions ro;
-        ro.black = true;
-        f = render_synthetic_frame(scene, rig, stream.pose(k), f.t_ns, ro);
-      }
-      st.push_back(vo.process(f));
-    }
+    const std::vector<FrameStatus> st = drive_with_frames_3_and_4_black(&vo, &stream, scene, rig);
+    ASSERT_EQ(st.size(), 8u);
     ASSERT_TRUE(st[2].has_pose && st[5].has_pose && st[6].has_pose);
     EXPECT_EQ(st[5].stage, Stage::kRelocalising);
     EXPECT_EQ(vo.num_segments(), 2);
